@@ -10,6 +10,12 @@ import pytest
 from scipy.optimize import brentq, fsolve
 
 from sim.physics.aero import (
+    H_FORCE_PROFILE_K,
+    disc_overlap,
+    inplane_force_coefficient,
+    wake_alignment,
+    wake_interference_velocity,
+    wake_skew_sin2,
     advance_ratio,
     glauert_inflow_ratio,
     hover_induced_velocity,
@@ -18,7 +24,7 @@ from sim.physics.aero import (
     induced_velocity_ratio,
     parasite_drag_force,
     profile_power,
-    rotor_h_force,
+    rotor_inplane_force,
     tip_speed_from_thrust,
     vrs_empirical_ratio,
 )
@@ -144,12 +150,63 @@ def test_tip_speed_and_profile_power() -> None:
     assert advance_ratio(5.0, 0.0) == 0.0
 
 
-def test_h_force_blade_element() -> None:
+def test_inplane_force_blade_element() -> None:
+    # profile part: sigma Cd0/4 rho A (Omega R)^2 mu (Leishman 2006 sec 5.4), against the flow
     ct, sigma, cd0, t = 0.014, 0.12, 0.025, 4.0
     omega_r = tip_speed_from_thrust(t, RHO, AREA, ct)
     v = (6.0, -8.0, 1.0)
-    hx, hy, hz = rotor_h_force(t, v, RHO, AREA, ct, sigma, cd0)
+    c = inplane_force_coefficient(sigma, cd0, ct, 0.0)
+    hx, hy = rotor_inplane_force(t, omega_r, v[0], v[1], c)
     mu = 10.0 / omega_r
     mag = sigma * cd0 / 4 * RHO * AREA * omega_r**2 * mu
     assert math.hypot(hx, hy) == pytest.approx(mag, rel=1e-13)
-    assert hx / hy == pytest.approx(v[0] / v[1]) and hx < 0 < hy and hz == 0.0
+    assert hx / hy == pytest.approx(v[0] / v[1]) and hx < 0 < hy
+    # rotor drag adds c_rd T mu; a stopped rotor has none
+    hx2, hy2 = rotor_inplane_force(t, omega_r, v[0], v[1], c + 0.8)
+    assert math.hypot(hx2, hy2) == pytest.approx(mag + 0.8 * t * mu, rel=1e-13)
+    assert rotor_inplane_force(t, 0.0, v[0], v[1], c) == (0.0, 0.0)
+
+
+def test_h_force_work_plus_torque_is_leishmans_profile_power() -> None:
+    # the double count fixed: torque part (1 + (K - 2) mu^2) plus the H-force's work H V is
+    # Leishman's total (1 + K mu^2), for any mu
+    ct, sigma, cd0, t, k = 0.012, 0.09, 0.022, 8.0, 4.65
+    omega_r = tip_speed_from_thrust(t, RHO, AREA, ct)
+    c = inplane_force_coefficient(sigma, cd0, ct, 0.0)
+    for v in (0.0, 3.0, 10.0, 20.0):
+        mu = v / omega_r
+        torque = profile_power(RHO, AREA, omega_r, sigma, cd0, mu, k - H_FORCE_PROFILE_K)
+        hx, _ = rotor_inplane_force(t, omega_r, v, 0.0, c)
+        total = profile_power(RHO, AREA, omega_r, sigma, cd0, mu, k)
+        assert torque - hx * v == pytest.approx(total, rel=1e-12)
+
+
+def test_disc_overlap_closed_forms() -> None:
+    assert disc_overlap(0.0) == 1.0 and disc_overlap(2.0) == 0.0 and disc_overlap(3.0) == 0.0
+    # lens of two unit circles one radius apart: (2 acos(1/2) - sqrt(3)/2) / pi
+    assert disc_overlap(1.0) == pytest.approx((2 * math.pi / 3 - math.sqrt(3) / 2) / math.pi)
+    assert np.all(np.diff(disc_overlap(np.linspace(0, 2, 41))) <= 0)
+
+
+def test_wake_alignment_x_quad() -> None:
+    th = np.radians([45.0, 135.0, 225.0, 315.0])
+    xy = 0.325 * np.column_stack([np.cos(th), np.sin(th)])
+    a = wake_alignment(xy, (1.0, 0.0), 0.1651)  # nose first: the rear pair behind the front
+    expect = np.zeros((4, 4))
+    expect[0, 1] = expect[3, 2] = 1.0
+    assert np.allclose(a, expect)
+    assert np.allclose(wake_alignment(xy, (-1.0, 0.0), 0.1651), expect.T)  # backwards: swapped
+    c = wake_alignment(xy, (0.0, 1.0), 0.1651)  # to the left: rotors 3, 2 trail 0, 1
+    assert c[0, 3] == pytest.approx(1.0) and c[1, 2] == pytest.approx(1.0)
+    assert c.sum() == pytest.approx(2.0)
+    both = wake_alignment(xy, np.array([[1.0, 0.0], [0.0, 1.0]]), 0.1651)
+    assert np.array_equal(both[0], a) and np.array_equal(both[1], c)
+
+
+def test_wake_interference_limits() -> None:
+    assert wake_skew_sin2(0.0, 5.0, 0.0) == 0.0  # hover: the wake goes straight down
+    assert wake_skew_sin2(1e6, 5.0, 0.0) == pytest.approx(1.0)
+    assert wake_skew_sin2(4.0, 2.0, 1.0) == pytest.approx(16.0 / 25.0)
+    a = np.array([[0.0, 1.0], [0.0, 0.0]])
+    dv = wake_interference_velocity(np.array([4.0, 3.0]), np.array([1.0, 1.0]), a, 2.0)
+    assert np.allclose(dv, [0.0, 8.0])  # rotor 1 in rotor 0's far wake: twice its v_i

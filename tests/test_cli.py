@@ -11,6 +11,7 @@ from typer.testing import CliRunner
 
 from sim import cli
 from sim.cli import app
+from sim.vehicle.spec import available_platforms
 
 PLATFORMS = pathlib.Path(__file__).resolve().parents[1] / "sim" / "vehicle" / "platforms"
 runner = CliRunner()
@@ -138,7 +139,7 @@ def test_platforms_table_and_json() -> None:
         assert name in res.stdout
     assert "DJI M100 spec" in res.stdout  # a source is shown
     d = json.loads(_run(["platforms", "--json"]).stdout)
-    assert {p["name"] for p in d["platforms"]} == {"iris", "m100", "octocopter", "typhoon_h480"}
+    assert {p["name"] for p in d["platforms"]} == set(available_platforms())
     assert {"max_payload_kg", "battery_energy_wh", "sources"} <= set(d["platforms"][0])
 
 

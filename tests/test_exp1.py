@@ -120,7 +120,7 @@ def test_apply_calibration_neutral_and_payload_drag() -> None:
 
 def test_state_power_hover_matches_power_chain_trim() -> None:
     """At rest in still air the state model is the trim hover power of the same physics."""
-    from sim.physics.power_chain import trim_power
+    from sim.physics.quasi_steady import trim_power
 
     st = pd.DataFrame(
         {"payload_kg": [0.0], "rho": [1.2], "vax": [0.0], "vay": [0.0], "vaz": [0.0],

@@ -11,7 +11,7 @@ from sim.experiments.exp23.extended import (
 )
 from sim.models.paper import paper_breakdown
 from sim.physics.atmosphere import Environment
-from sim.physics.power_chain import max_level_airspeed, trim_power
+from sim.physics.quasi_steady import max_level_airspeed, trim_power
 from sim.vehicle.spec import load_platform
 
 ENV = Environment(temperature_c=25.0, relative_humidity_pct=50.0)

@@ -62,8 +62,9 @@ def test_profile_drag_h_force_motor_array_equals_scalar() -> None:
     v = rng.normal(0, 8, (6, 3))
     d = aero.parasite_drag_force(v, 1.2, 0.6, 0.07)
     assert np.array_equal(d[2], aero.parasite_drag_force(v[2], 1.2, 0.6, 0.07))
-    hx, _, _ = aero.h_force_from_tip_speed(tip, (v[:, 0], v[:, 1]), 1.2, 0.08, 0.1, 0.02)
-    assert hx[1] == aero.h_force_from_tip_speed(tip[1], (v[1, 0], v[1, 1]), 1.2, 0.08, 0.1, 0.02)[0]
+    t = rng.uniform(1, 10, 6)
+    hx, _ = aero.rotor_inplane_force(t, tip, v[:, 0], v[:, 1], 0.9)
+    assert hx[1] == aero.rotor_inplane_force(t[1], tip[1], v[1, 0], v[1, 1], 0.9)[0]
     shaft, omega = rng.uniform(-5, 80, 6), rng.uniform(0, 900, 6)
     pw = motor_input(shaft, omega, 36.6, 0.12, 0.5)[0]
     assert list(pw) == [

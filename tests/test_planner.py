@@ -16,7 +16,7 @@ from sim.planner import PlannerError
 from sim.planner.optimal import speed_interval
 from sim.planner.platforms import max_airspeed_ms
 from sim.planner.routes import flight_heights
-from sim.vehicle.spec import STANDARD_GRAVITY_MS2, load_platform
+from sim.vehicle.spec import STANDARD_GRAVITY_MS2, available_platforms, load_platform
 
 PLATFORMS = pathlib.Path(__file__).resolve().parents[1] / "sim" / "vehicle" / "platforms"
 
@@ -170,7 +170,8 @@ def test_flight_heights_ground_points_take_neighbour_height() -> None:
 
 def test_list_platforms_matches_specs() -> None:
     infos = {i.name: i for i in planner.list_platforms()}
-    assert set(infos) == {"iris", "m100", "octocopter", "typhoon_h480"}
+    assert set(infos) == set(available_platforms())
+    assert {"iris", "m100", "octocopter", "typhoon_h480", "m100_rodrigues"} <= set(infos)
     s = load_platform("m100")
     assert infos["m100"].max_payload_kg == pytest.approx(s.max_payload_kg)
     assert infos["m100"].battery_energy_wh == pytest.approx(s.battery.energy_wh)
@@ -178,21 +179,22 @@ def test_list_platforms_matches_specs() -> None:
 
 
 def test_max_airspeed_below_the_closed_form_bound() -> None:
-    # the closed form (no rotor H-force) bounds the trim-based limit from above
+    # the closed form (body drag only: no rotor H-force or rotor drag) bounds the trim-based
+    # limit from above; the rotor drag of this platform lowers it by about a quarter
     s = load_platform("m100")
     env = Environment()
     rho = env.density(0.0)
     w = s.total_mass(0.5) * STANDARD_GRAVITY_MS2
     theta = min(math.radians(s.max_tilt_deg), math.acos(w / s.max_total_thrust_n))
     v = math.sqrt(2 * w * math.tan(theta) / (rho * s.drag_coefficient * s.frontal_area_m2))
-    assert 0.8 * v < max_airspeed_ms(s, 0.5, env) <= v
+    assert 0.6 * v < max_airspeed_ms(s, 0.5, env) <= v
     # drag balance at that speed equals the tilt-limited horizontal force
     drag = 0.5 * rho * s.drag_coefficient * s.frontal_area_m2 * v**2
     assert drag == pytest.approx(w * math.tan(theta))
 
 
 def test_resolve_unknown_platform_lists_known() -> None:
-    with pytest.raises(PlannerError, match="iris, m100, octocopter, typhoon_h480"):
+    with pytest.raises(PlannerError, match=", ".join(available_platforms())):
         planner.resolve_platform("nope")
 
 
@@ -314,7 +316,7 @@ def test_estimate_route(tmp_path: pathlib.Path) -> None:
         ({"speed_ms": 0.0}, "cruise speed must be a positive"),
         ({"speed_ms": 90.0}, "maximum airspeed"),
         ({"environment": planner.weather(wind_speed_ms=40.0)}, "faster than m100 can fly"),
-        ({"environment": planner.weather(wind_speed_ms=20.0, wind_from_deg=0.0)}, "leg 1 needs"),
+        ({"environment": planner.weather(wind_speed_ms=12.0, wind_from_deg=0.0)}, "leg 1 needs"),
         ({"altitude_m": -5.0}, "altitude"),
         ({"distance_m": -5.0}, "distance"),
         ({"reserve_fraction": 1.2}, "reserve"),
@@ -385,19 +387,19 @@ def test_endurance_to_reserve(tmp_path: pathlib.Path) -> None:
 
 
 def test_range_headwind_shorter_than_tailwind(tmp_path: pathlib.Path) -> None:
-    # at 15 m/s ground speed a 5 m/s headwind means 20 m/s airspeed (parasite power ~ v^3
-    # dominates), a tailwind 10 m/s; the ground speed is commanded, so range ~ 1 / power.
+    # at 12 m/s ground speed a 5 m/s headwind means 17 m/s airspeed (drag power dominates),
+    # a tailwind 7 m/s; the ground speed is commanded, so range ~ 1 / power.
     # (At low ground speed a headwind can *lengthen* the range: the airspeed moves towards
     # the minimum-power speed -- that is physics, not a sign error.)
     cal = _small_battery(tmp_path, 0.4)
-    kw = {"speed_ms": 15.0, "heading_deg": 0.0, "altitude_m": 10.0, "calibration": cal}
+    kw = {"speed_ms": 12.0, "heading_deg": 0.0, "altitude_m": 10.0, "calibration": cal}
     calm = planner.max_range("m100", 0.0, **kw)
     head = planner.max_range("m100", 0.0, environment=planner.weather(5.0, 0.0), **kw)
     tail = planner.max_range("m100", 0.0, environment=planner.weather(5.0, 180.0), **kw)
     assert calm.reserve_reached and calm.range_m < calm.to_cutoff_m
     assert head.range_m < calm.range_m < tail.range_m
     # ground speed is commanded: range ~ speed x (time to reserve minus take-off/climb)
-    assert calm.range_m == pytest.approx(15.0 * calm.flight_time_s, rel=0.15)
+    assert calm.range_m == pytest.approx(12.0 * calm.flight_time_s, rel=0.15)
     p = {k: r.energy_to_reserve_wh / r.flight_time_s for k, r in
          (("head", head), ("calm", calm), ("tail", tail))}  # fmt: skip
     assert p["head"] > p["calm"] > p["tail"]

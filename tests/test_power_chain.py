@@ -8,9 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from sim.physics.aero import rotor_h_force
+from sim.physics.aero import inplane_force_coefficient, rotor_inplane_force, tip_speed_from_thrust
 from sim.physics.atmosphere import Environment
-from sim.physics.power_chain import PowerChain, trim_power
+from sim.physics.power_chain import PowerChain
+from sim.physics.quasi_steady import trim_power
 from sim.vehicle.spec import STANDARD_GRAVITY_MS2, available_platforms, load_platform
 
 ENV = Environment()
@@ -93,11 +94,17 @@ def test_power_vs_airspeed_is_u_shaped(name: str) -> None:
         p = np.array([trim_power(spec, payload, float(v), ENV).electrical_power_w for v in speeds])
         k = int(np.argmin(p))
         assert 0 < k < len(speeds) - 1, (name, payload, p)
-        assert np.all(np.diff(p[: k + 1]) < 0) and np.all(np.diff(p[k:]) > 0)
-        # induced power falls with speed over the paper's range (at much higher speeds the
-        # growing thrust T = hypot(W, D) can raise T v_i again)
-        ind = [trim_power(spec, payload, float(v), ENV).induced_power_w for v in speeds[:17]]
-        assert all(b < a for a, b in itertools.pairwise(ind))
+        assert np.all(np.diff(p[k:]) > 0)
+        # one minimum: before it the power may first rise a little (rotor drag grows with
+        # V^2 before the induced power falls), then falls
+        d = np.diff(p[: k + 1])
+        assert np.all(d[np.argmax(d < 0) :] < 0) and p[k] < p[0], (name, payload, p)
+        assert np.all(d < 0.005 * p[0]), (name, payload, p)
+        # isolated rotors (no wake interference): induced power falls with speed over the
+        # paper's range (at much higher speeds the growing thrust can raise T v_i again)
+        if spec.rotor.wake_interference == 0.0:
+            ind = [trim_power(spec, payload, float(v), ENV).induced_power_w for v in speeds[:17]]
+            assert all(b < a for a, b in itertools.pairwise(ind))
 
 
 def test_descent_and_vortex_ring_well_behaved() -> None:
@@ -149,16 +156,23 @@ def test_hover_until_depleted() -> None:
     assert pc.depleted
 
 
-def test_h_force_sum() -> None:
+def test_inplane_force_sum() -> None:
     spec = load_platform("typhoon_h480")
     pc = PowerChain(spec, ENV)
     thrusts = [3.0, 3.2, 2.9, 3.1, 3.0, 3.05]
     v = (7.0, -2.0, 0.5)
-    hx, hy, hz = pc.h_force_body(thrusts, v, RHO)
+    hx, hy, hz = pc.inplane_force_body(thrusts, v, RHO)
     r = spec.rotor
+    c = inplane_force_coefficient(
+        r.solidity, r.blade_cd0, r.thrust_coefficient, r.rotor_drag_coefficient
+    )
     ex = sum(
-        rotor_h_force(
-            t, v, RHO, spec.disc_area_per_rotor_m2, r.thrust_coefficient, r.solidity, r.blade_cd0
+        rotor_inplane_force(
+            t,
+            tip_speed_from_thrust(t, RHO, spec.disc_area_per_rotor_m2, r.thrust_coefficient),
+            v[0],
+            v[1],
+            c,
         )[0]
         for t in thrusts
     )

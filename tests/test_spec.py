@@ -16,7 +16,15 @@ from sim.vehicle.spec import (
     load_platform,
 )
 
-PLATFORMS = ["iris", "m100", "octocopter", "typhoon_h480"]
+PLATFORMS = [
+    "iris",
+    "m100",
+    "m100_dual_tb48d",
+    "m100_rodrigues",
+    "m100_tb47d",
+    "octocopter",
+    "typhoon_h480",
+]
 PLATFORM_DIR = pathlib.Path(__file__).resolve().parents[1] / "sim" / "vehicle" / "platforms"
 
 

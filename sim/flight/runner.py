@@ -24,7 +24,8 @@ Per control step (period ``SimConfig.control_dt_s``), in plain Python floats:
    reached within ``waypoint_grace_s`` of its scheduled time, no touchdown within
    ``landing_timeout_s``, battery depleted) -> ``Result(success=False, status=..., reason=...)``;
 5. set-point from the mission trajectory, controller -> rotor thrust commands -> ``data.ctrl``;
-6. body parasite drag ``-1/2 rho Cd A |v_rel| v_rel`` plus rotor H-force -> ``data.xfrc_applied``
+6. body parasite drag ``-1/2 rho Cd A |v_rel| v_rel`` plus the rotors' in-plane force (profile
+   H-force and rotor drag) -> ``data.xfrc_applied``
    (world-frame force at the CoM);
 7. every ``log_dt_s`` (10 Hz, like the Rodrigues data) one row into a preallocated array;
 8. ``mj_step(model, data, nstep=k)`` with ``k = control_dt_s / physics_dt_s`` (zero-order hold
@@ -233,7 +234,7 @@ def _fly(
     xmat = data.xmat[vm.body_id]
     xfrc = data.xfrc_applied[vm.body_id]
     step, update = mujoco.mj_step, s.ctl.update
-    pc_step, h_force, wind_velocity = s.pc.step, s.pc.h_force_body, s.wind.velocity
+    pc_step, inplane_force, wind_velocity = s.pc.step, s.pc.inplane_force_body, s.wind.velocity
     zero_thrust = [0.0] * spec.n_rotors
     e_ctrl = 0.0  # trapezoid at control rate (J)
     p_prev = math.nan
@@ -387,9 +388,10 @@ def _fly(
             break
 
         # ---- external aerodynamic forces (world frame, at the CoM)
-        # parasite drag (sim.physics.aero.parasite_drag, by components) + rotor H-force
+        # parasite drag (sim.physics.aero.parasite_drag, by components) + the rotors' in-plane
+        # force (profile H-force + rotor drag; sim.physics.power_chain.inplane_force_body)
         dx, dy, dz = parasite_drag(rx, ry, rz, rho, drag_area)
-        hx, hy, hz = h_force(act, vb, rho)  # rotor H-force, body frame -> world: R h
+        hx, hy, hz = inplane_force(act, vb, rho)  # body frame -> world: R h
         xfrc[0] = dx + r[0] * hx + r[1] * hy + r[2] * hz
         xfrc[1] = dy + r[3] * hx + r[4] * hy + r[5] * hz
         xfrc[2] = dz + r[6] * hx + r[7] * hy + r[8] * hz

@@ -51,25 +51,36 @@ import numba
 import numpy as np
 
 __all__ = [
+    "H_FORCE_PROFILE_K",
     "VRS_COEFFS",
     "advance_ratio",
     "axial_descent_ratio",
     "descent_weight",
+    "disc_overlap",
     "glauert_inflow_ratio",
-    "h_force_from_tip_speed",
     "hover_induced_velocity",
     "ideal_hover_power",
     "induced_power",
     "induced_velocity",
     "induced_velocity_ratio",
+    "inplane_force_coefficient",
     "level_flight_ratio",
     "parasite_drag",
     "parasite_drag_force",
     "profile_power",
-    "rotor_h_force",
+    "rotor_inplane_force",
     "tip_speed_from_thrust",
     "vrs_empirical_ratio",
+    "wake_alignment",
+    "wake_interference_velocity",
+    "wake_skew_sin2",
 ]
+
+# The part of the profile-power factor K in (1 + K mu^2) that is the work of the profile H-force
+# (blade element: torque gives 1 + mu^2, the H-force H V = 2 mu^2 more; Leishman 2006 sec 5.4).
+# Where the H-force is applied to the vehicle as a force, its work returns through the thrust's
+# axial term T v_axial, so the shaft profile power keeps only 1 + (K - 2) mu^2.
+H_FORCE_PROFILE_K = 2.0
 
 # Leishman (2006) sec 2.14, Eq. 2.147: measured induced velocity in axial descent,
 # v_i/v_h = kappa + k1 x + k2 x^2 + k3 x^3 + k4 x^4 for -2 <= x = V_c/v_h <= 0.
@@ -274,22 +285,81 @@ def parasite_drag_force(v_air_world, rho, cd, area):
     return np.stack(parasite_drag(v[..., 0], v[..., 1], v[..., 2], rho, cd * area), axis=-1)
 
 
-def h_force_from_tip_speed(tip_speed_ms, v_air_body, rho, disc_area_m2, solidity, blade_cd0):
-    """Profile H-force (N, body frame) -sigma Cd0/4 rho A (Omega R) (v_x, v_y, 0).
+def inplane_force_coefficient(solidity, blade_cd0, thrust_coefficient, rotor_drag_coefficient):
+    """c in the in-plane rotor force H = c T mu (dimensionless), against the in-plane airflow.
 
-    Linear in the tip speed, so the total of several identical rotors is this function at
-    their summed tip speed.
+    Two parts: the blade-element profile H-force sigma Cd0/4 rho A (Omega R)^2 mu (Leishman 2006
+    sec 5.4), which is ``sigma Cd0 / (4 C_T) T mu`` at a constant C_T; and the rotor drag of the
+    quadrotor literature (blade flapping and induced drag, linear in the rotor speed and the
+    in-plane velocity: Martin & Salauen 2010, "The true role of accelerometer feedback in
+    quadrotor control", ICRA; Mahony, Kumar & Corke 2012, IEEE Robot. Autom. Mag. 19(3)),
+    written per unit thrust and advance ratio as ``rotor_drag_coefficient`` so that one value
+    transfers between rotors of different size (H = c T V / (Omega R) = c sqrt(C_T rho A T) V).
     """
-    c = -(0.25 * solidity * blade_cd0 * disc_area_m2) * rho * tip_speed_ms
-    return c * v_air_body[0], c * v_air_body[1], 0.0 * c
+    return solidity * blade_cd0 / (4.0 * thrust_coefficient) + rotor_drag_coefficient
 
 
-def rotor_h_force(thrust_n, v_air_body, rho, disc_area_m2, thrust_coefficient, solidity, blade_cd0):
-    """Blade-element profile H-force of one rotor in the body frame (N).
+def rotor_inplane_force(thrust_n, tip_speed_ms, v_inplane_x, v_inplane_y, coefficient):
+    """In-plane force of rotors (N, body axes): ``-c T / (Omega R) (v_x, v_y)``.
 
-    H = sigma Cd0 / 4 * rho A (Omega R)^2 * mu (Leishman 2006 sec 5.4; Bramwell), directed
-    against the in-plane air-relative velocity. With mu = V_inplane / (Omega R) this is linear in
-    the in-plane velocity: H_vec = -sigma Cd0/4 rho A (Omega R) (v_x, v_y, 0).
+    ``v_inplane_*`` are the in-plane components of the vehicle's air-relative velocity; the force
+    opposes them. Linear in ``T / (Omega R)``, so a vehicle's total is this function of the sum of
+    that ratio over its rotors. Zero for a stopped rotor.
     """
-    omega_r = tip_speed_from_thrust(thrust_n, rho, disc_area_m2, thrust_coefficient)
-    return h_force_from_tip_speed(omega_r, v_air_body, rho, disc_area_m2, solidity, blade_cd0)
+    tip = np.asarray(tip_speed_ms, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.where(tip > 0.0, -coefficient * np.asarray(thrust_n, dtype=float) / tip, 0.0)
+    return (k * v_inplane_x)[()], (k * v_inplane_y)[()]
+
+
+def disc_overlap(d_over_r):
+    """Area fraction two equal discs share when their centres are ``d`` apart (d in radii)."""
+    d = np.clip(np.abs(np.asarray(d_over_r, dtype=float)), 0.0, 2.0)
+    return ((2.0 * np.arccos(0.5 * d) - 0.5 * d * np.sqrt(4.0 - d * d)) / np.pi)[()]
+
+
+def wake_alignment(rotor_xy, flow_dir_xy, radius_m):
+    """a[..., i, j]: share of rotor j's disc in the wake lane of rotor i (0..1).
+
+    ``rotor_xy`` (n, 2) hub positions in body axes; ``flow_dir_xy`` (..., 2) the unit direction
+    of the vehicle's in-plane air-relative velocity (body axes; the air streams the other way).
+    Rotor j is in rotor i's lane when it lies downstream of it, by the overlap of the two discs
+    projected across the stream (:func:`disc_overlap` of the lateral offset); the onset is
+    smoothed over one radius of streamwise separation so that side-by-side rotors switch
+    continuously as the flow direction turns.
+    """
+    p = np.asarray(rotor_xy, dtype=float)
+    u = np.asarray(flow_dir_xy, dtype=float)
+    d = p[None, :, :] - p[:, None, :]  # d[i, j] = p_j - p_i
+    ux = u[..., 0][..., None, None]
+    uy = u[..., 1][..., None, None]
+    behind = -(d[..., 0] * ux + d[..., 1] * uy) / radius_m  # > 0: j downstream of i
+    lateral = np.abs(d[..., 0] * uy - d[..., 1] * ux) / radius_m
+    s = np.clip(behind, 0.0, 1.0)
+    return s * s * (3.0 - 2.0 * s) * disc_overlap(lateral)
+
+
+def wake_skew_sin2(v_inplane_ms, induced_velocity_ms, v_axial_ms):
+    """sin^2 of a rotor's wake skew angle chi, tan(chi) = V_inplane / (v_i + V_axial).
+
+    0 in hover (the wake goes straight down), towards 1 in fast edgewise flight (the wake
+    streams back in the rotor plane); ``v_axial`` > 0 is climb (air entering from above).
+    """
+    lam = np.asarray(induced_velocity_ms, dtype=float) + v_axial_ms
+    vin2 = np.asarray(v_inplane_ms, dtype=float) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(vin2 > 0.0, vin2 / (vin2 + lam * lam), 0.0)[()]
+
+
+def wake_interference_velocity(induced_velocity_ms, skew_sin2, alignment, strength):
+    """Extra inflow (m/s) each rotor meets in the wakes of the rotors upstream of it.
+
+    ``dv_j = strength * sum_i a_ij sin^2(chi_i) v_i,i`` with ``a`` from :func:`wake_alignment`
+    (arrays ``(..., n)`` and ``(..., n, n)``). A rotor in the far, fully developed wake of another
+    would meet twice that rotor's induced velocity (momentum theory), so ``strength`` is at most
+    2; in the far-field limit this reproduces Munk's stagger theorem for rotors in tandem. The
+    skew factor makes it vanish in hover, where the wakes go straight down. Reasoned model: the
+    strength is calibrated on real flights, not taken from a measurement.
+    """
+    w = np.asarray(skew_sin2, dtype=float) * np.asarray(induced_velocity_ms, dtype=float)
+    return (strength * np.einsum("...ij,...i->...j", alignment, w))[()]

@@ -12,7 +12,7 @@ from typing import Any
 import yaml
 
 from sim.physics.atmosphere import Environment
-from sim.physics.power_chain import max_level_airspeed
+from sim.physics.quasi_steady import max_level_airspeed
 from sim.planner.base import (
     CALIBRATION_ENV_VAR,
     DEFAULT_CALIBRATION_TEMPLATE,

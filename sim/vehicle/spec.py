@@ -60,7 +60,14 @@ class RotorAeroSpec:
 
     ``thrust_coefficient`` uses the rotorcraft convention C_T = T / (rho A (Omega R)^2)
     (Leishman, Principles of Helicopter Aerodynamics, 2nd ed., ch. 2); the rotor speed follows
-    from the thrust through this constant C_T.
+    from the thrust through this constant C_T. ``profile_k`` is K in the profile power
+    (1 + K mu^2) including the H-force's work (see :data:`sim.physics.aero.H_FORCE_PROFILE_K`).
+    ``rotor_drag_coefficient`` c_rd: rotor drag H = c_rd T mu against the in-plane airflow
+    (:func:`sim.physics.aero.inplane_force_coefficient`). ``wake_interference``: strength of the
+    extra inflow a rotor meets in the wake of the rotors upstream of it
+    (:func:`sim.physics.aero.wake_interference_velocity`, 0..2). ``induced_mu_slope`` a: an
+    alternative physics choice, an induced-power factor kappa (1 + a mu) growing with advance
+    ratio (used for the model-form spread; 0 in the primary model).
     """
 
     thrust_coefficient: float
@@ -68,6 +75,9 @@ class RotorAeroSpec:
     blade_cd0: float
     induced_power_factor: float
     profile_k: float
+    rotor_drag_coefficient: float = 0.0
+    wake_interference: float = 0.0
+    induced_mu_slope: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -109,6 +119,7 @@ class BatterySpec:
     capacity_factor_max: float
     resistance_activation_k: float
     mass_kg: float
+    rated_energy_wh: float = 0.0
 
     @property
     def nominal_voltage_v(self) -> float:
@@ -198,6 +209,11 @@ class PlatformSpec:
         return tuple(out)
 
     @property
+    def rotor_xy(self) -> tuple[tuple[float, float], ...]:
+        """Rotor hub positions projected on the body x-y plane (m)."""
+        return tuple((x, y) for x, y, _ in self.rotor_positions_m)
+
+    @property
     def rotor_spin(self) -> tuple[int, ...]:
         """+1 = counter-clockwise seen from above (reaction torque on body is -z); alternating."""
         return tuple(1 if i % 2 == 0 else -1 for i in range(self.n_rotors))
@@ -281,9 +297,14 @@ def _validator() -> jsonschema.Draft202012Validator:
         return jsonschema.Draft202012Validator(json.load(fh))
 
 
+# the OCV table's stored energy must match the pack's rated energy within this fraction
+_RATED_ENERGY_TOLERANCE = 0.01
+# longest chain of ``extends:`` (a platform file building on another)
+_MAX_EXTENDS_DEPTH = 8
+
 # parsed specs keyed by (resolved path, mtime_ns, size): loading validates with jsonschema,
 # which costs ~15 ms; callers such as the runner may load the same platform many times.
-_CACHE: dict[tuple[str, int, int], PlatformSpec] = {}
+_CACHE: dict[tuple[str, int, int], tuple[PlatformSpec, tuple]] = {}
 
 
 def _resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
@@ -337,6 +358,16 @@ def _check_semantics(path: pathlib.Path, raw: dict[str, Any]) -> None:
         raise PlatformError(
             f"{path}: field battery.capacity_factor_min exceeds battery.capacity_factor_max"
         )
+    rated = _v(bat, "rated_energy_wh")
+    stored = _v(bat, "capacity_ah") * _v(bat, "cells_series") * sum(
+        0.5 * (ocv[i] + ocv[i + 1]) * (soc[i + 1] - soc[i]) for i in range(len(soc) - 1)
+    )
+    if abs(stored / rated - 1.0) > _RATED_ENERGY_TOLERANCE:
+        raise PlatformError(
+            f"{path}: the OCV table stores {stored:.2f} Wh (capacity x cells x mean OCV) but "
+            f"field battery.rated_energy_wh is {rated:g} Wh (tolerance "
+            f"{100 * _RATED_ENERGY_TOLERANCE:g} %): rescale the OCV table or correct the rating"
+        )
     if raw["name"] != path.stem:
         raise PlatformError(
             f"{path}: field name is {raw['name']!r} but the file stem is {path.stem!r}"
@@ -346,32 +377,79 @@ def _check_semantics(path: pathlib.Path, raw: dict[str, Any]) -> None:
 def load_platform(name_or_path: str | pathlib.Path) -> PlatformSpec:
     """Load and validate a platform by name (file stem in ``sim/vehicle/platforms``) or path.
 
-    Results are cached per file (path, modification time, size); the returned spec is frozen
-    and shared between callers.
+    A file may start from another with ``extends: <name>`` and override any of its values
+    (nested sections merge key by key). Results are cached per file and the files it extends
+    (path, modification time, size); the returned spec is frozen and shared between callers.
 
     Raises:
         PlatformError: unknown name (the message lists the known ones), unreadable or malformed
             YAML, or a missing / mistyped / out-of-range field (the message names file and field).
     """
     path = _resolve(name_or_path)
-    st = path.stat()
-    key = (str(path.resolve()), st.st_mtime_ns, st.st_size)
+    key = _stat_key(path)
     cached = _CACHE.get(key)
-    if cached is not None:
-        return cached
-    spec = _load_uncached(path)
-    _CACHE[key] = spec
+    if cached is not None and all(_stat_key(p) == k for p, k in cached[1]):
+        return cached[0]
+    chain: list[pathlib.Path] = []
+    spec = _load_uncached(path, chain)
+    _CACHE[key] = (spec, tuple((p, _stat_key(p)) for p in chain))
     return spec
 
 
-def _load_uncached(path: pathlib.Path) -> PlatformSpec:
+def _stat_key(path: pathlib.Path) -> tuple[str, int, int]:
+    st = path.stat()
+    return str(path.resolve()), st.st_mtime_ns, st.st_size
+
+
+def _read_yaml(path: pathlib.Path) -> dict[str, Any]:
     try:
         with path.open(encoding="utf-8") as fh:
             raw = yaml.safe_load(fh)
-    except (OSError, yaml.YAMLError) as exc:
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         raise PlatformError(f"{path}: cannot read platform YAML: {exc}") from exc
     if not isinstance(raw, dict):
         raise PlatformError(f"{path}: top level must be a mapping, got {type(raw).__name__}")
+    return raw
+
+
+def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` on top of ``base``: nested sections merge key by key; a ``{value, source}``
+    leaf (or any non-mapping) replaces the base entry whole."""
+    out = dict(base)
+    for k, v in over.items():
+        b = out.get(k)
+        if isinstance(v, dict) and isinstance(b, dict) and "value" not in v and "value" not in b:
+            out[k] = _merge(b, v)
+        else:
+            out[k] = v
+    return out
+
+
+def _read_raw(
+    path: pathlib.Path, depth: int = 0, chain: list[pathlib.Path] | None = None
+) -> dict[str, Any]:
+    """The file's mapping with its ``extends:`` chain resolved (base files from PLATFORM_DIR
+    by name, or relative to the extending file when given as a path); ``chain`` collects the
+    base files read."""
+    raw = _read_yaml(path)
+    base_name = raw.pop("extends", None)
+    if base_name is None:
+        return raw
+    if depth >= _MAX_EXTENDS_DEPTH:
+        raise PlatformError(f"{path}: extends chain longer than {_MAX_EXTENDS_DEPTH} (a cycle?)")
+    if not isinstance(base_name, str) or not base_name:
+        raise PlatformError(f"{path}: field extends must be a platform name, got {base_name!r}")
+    cand = pathlib.Path(base_name)
+    base_path = path.parent / cand if cand.suffix in (".yaml", ".yml") else _resolve(base_name)
+    if base_path.resolve() == path.resolve():
+        raise PlatformError(f"{path}: a platform cannot extend itself")
+    if chain is not None:
+        chain.append(base_path)
+    return _merge(_read_raw(base_path, depth + 1, chain), raw)
+
+
+def _load_uncached(path: pathlib.Path, chain: list[pathlib.Path] | None = None) -> PlatformSpec:
+    raw = _read_raw(path, chain=chain)
     validator = _validator()
     errors = sorted(validator.iter_errors(raw), key=lambda e: list(map(str, e.absolute_path)))
     if errors:
@@ -424,6 +502,9 @@ def _load_uncached(path: pathlib.Path) -> PlatformSpec:
             blade_cd0=float(_v(r, "blade_cd0")),
             induced_power_factor=float(_v(r, "induced_power_factor")),
             profile_k=float(_v(r, "profile_k")),
+            rotor_drag_coefficient=float(_v(r, "rotor_drag_coefficient")),
+            wake_interference=float(_v(r, "wake_interference")),
+            induced_mu_slope=float(_v(r, "induced_mu_slope")),
         ),
         motor=MotorSpec(
             kv_rpm_per_v=float(_v(m, "kv_rpm_per_v")),
@@ -446,6 +527,7 @@ def _load_uncached(path: pathlib.Path) -> PlatformSpec:
             capacity_factor_max=float(_v(b, "capacity_factor_max")),
             resistance_activation_k=float(_v(b, "resistance_activation_k")),
             mass_kg=float(_v(b, "mass_kg")),
+            rated_energy_wh=float(_v(b, "rated_energy_wh")),
         ),
         paper=paper,
         sources=sources,

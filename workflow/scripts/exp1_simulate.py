@@ -30,7 +30,6 @@ def main(smk) -> None:
         load_platform(cfg["platform"]), cal, replays,
         PhaseParams.from_mapping(smk.params.phases),
         summary.set_index("flight")["speed_ms"].to_dict(),
-        float(cfg["max_hover_thrust_share"]),
     )  # fmt: skip
     sims.insert(1, "fold", fold)
     write_csv_atomic(sims.drop(columns=["wall_s"]), smk.output.sims)

@@ -1,39 +1,40 @@
-"""Calibration of the uncertain M100 parameters against measured flight states.
+"""Calibration of the M100's efficiencies against the measured flights: bounded and identifiable.
 
-The stock ``m100`` platform hovers at ~253 W, the instrumented research vehicle of Rodrigues et
-al. (2021) at 460-480 W: it carried extra sensors and a computer and is heavier and/or less
-efficient. Four airborne parameters, identifiable from route flights with three payloads and
-speeds 4-12 m/s, absorb this:
+The vehicle's mass is not fitted: it comes from the platform file of the instrumented research
+vehicle (``m100_rodrigues``, the data set authors' own value). What is fitted are efficiencies
+and drags, each inside its physical range, each pinned by the flight phase it dominates:
 
-- ``extra_mass_kg`` added to ``PlatformSpec.mass_kg`` (the payload dependence of the power,
-  P ~ m^1.5, separates it from an efficiency factor);
-- ``rotor_factor`` multiplying the induced-power factor kappa and the blade profile-drag
-  coefficient Cd0 together (a rotor efficiency: 1/figure of merit), free to go either way
-  (an earlier choice, a factor on the ESC efficiency, sat at its physical bound eta = 1);
-- ``cda_factor`` multiplying the body drag area Cd A (the speed dependence);
-- ``payload_cda_m2_per_kg``: drag area of the package hung below the vehicle, per kg of
-  payload (the residuals of a fit without it grow with payload in cruise only).
+- ``rotor_factor`` multiplies the induced-power factor kappa and the blade profile-drag
+  coefficient Cd0 together, i.e. divides the hover figure of merit; bounded so that the FM lies
+  in ``fit.figure_of_merit`` (0.45-0.8: measured small-rotor values are ~0.5-0.7). Pinned by
+  hover and by the payload dependence of every phase (P ~ m^1.5);
+- ``rotor_drag_coefficient`` (c in H = c T mu) and ``drag_area_m2`` (body C_d A): pinned by the
+  measured tilt in steady cruise (the tilt measures the drag force the rotors balance: rotor
+  drag grows with thrust x speed, body drag with speed^2, so the three payloads separate them)
+  and by cruise power;
+- ``package_drag_area_m2``: the drag area of the parcel box, added when a payload is carried;
+- ``avionics_power_w``: the constant electrical load (flight controller, datalink, logger),
+  with a Gaussian prior (``fit.priors``): it is confounded with the rotor efficiency at a given
+  mass (the correlation is reported);
+- ``interference``: the physics variant's speed-shape parameter, the wake interference
+  strength (variant ``wake``, bounded by 2, the fully developed wake) or the advance-ratio slope
+  of kappa (variant ``advance_ratio``); fixed at 0 in variant ``none``.
 
-Two ground parameters are means over the training flights' ground phases: ``ground_power_w``
-(motors idling on the ground, ``phase == ground``) and ``idle_power_w`` (logger only).
+Observations (per training flight): the mean power of each airborne phase (climb, hover, descent,
+cruise transients) and, per straight cruise leg, the mean power and tilt of its steady samples
+(:mod:`sim.experiments.exp1.states`). Each residual is scaled by its group's scatter
+(re-estimated twice: iteratively re-weighted least squares), priors enter as residual rows, and
+the standard errors and correlations come from the Jacobian at the optimum (``(J^T J)^-1``,
+the residuals being in units of their scatter).
 
-**Fast fit.** The same per-rotor physics as :class:`sim.physics.power_chain.PowerChain`
-(:func:`sim.physics.power_chain.rotor_shaft_power`,
-:func:`sim.physics.powertrain.motor_input_power`,
-:func:`sim.physics.powertrain.esc_input_power`) is evaluated on the measured states, resampled to a
-uniform grid: the air-relative velocity ``v_air = v_gps - w`` (w = the flight's constant mean
-wind), the acceleration from the GPS velocity, the air density; the thrust vector follows from
-Newton, ``T = m (a + g e_z) + 1/2 rho Cd A |v_air| v_air`` (rotor H-force neglected), the axial
-and in-plane rotor airspeeds from its direction; equal thrust on every rotor. The electrical
-power at the battery terminals is ``sum(motor input) / eta_esc + avionics``, compared with the
-measured ``V I`` averaged over each grid interval (energy-preserving), by
-:func:`scipy.optimize.least_squares`. The held-out predictions then come from the closed-loop
-MuJoCo replay with the fitted parameters (:mod:`sim.experiments.exp1.experiment`).
+Ground powers (``ground_power_w`` motors idling on the ground, ``idle_power_w`` logger only) are
+the training flights' total phase energy over total phase time.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
@@ -41,209 +42,155 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
-from sim.physics.aero import parasite_drag
-from sim.physics.atmosphere import Environment
+from sim.experiments.exp1.states import state_model
+from sim.physics.aero import ideal_hover_power
 from sim.physics.constants import J_PER_WH, STANDARD_GRAVITY_MS2
 from sim.physics.power_chain import rotor_shaft_power
-from sim.physics.powertrain import esc_input_power, motor_input_power
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
-    "AIRBORNE_PARAMS",
+    "FIT_PARAMS",
+    "PHYSICS_VARIANTS",
     "Calibration",
+    "FitResult",
     "apply_calibration",
     "calibration_overrides",
+    "figure_of_merit",
     "fit_calibration",
     "fit_ground_powers",
-    "measured_states",
-    "state_power",
+    "observation_groups",
 ]
 
-AIRBORNE_PARAMS: tuple[str, ...] = (
-    "extra_mass_kg",
+FIT_PARAMS: tuple[str, ...] = (
     "rotor_factor",
-    "cda_factor",
-    "payload_cda_m2_per_kg",
+    "rotor_drag_coefficient",
+    "drag_area_m2",
+    "package_drag_area_m2",
+    "avionics_power_w",
+    "interference",
 )
-_AIRBORNE = ("takeoff", "hover_start", "cruise", "hover_end", "landing")
+# physics variant -> the rotor field ``interference`` sets (None: not fitted, 0)
+PHYSICS_VARIANTS: dict[str, str | None] = {
+    "wake": "wake_interference",
+    "advance_ratio": "induced_mu_slope",
+    "none": None,
+}
+_GROUPS = ("hover", "climb", "descent", "cruise_steady", "cruise_transient")
 
 
 @dataclass(frozen=True)
 class Calibration:
-    """Fitted parameters (see the module docstring). Neutral values = the stock platform."""
+    """Fitted parameters (module docstring); ``physics`` names the variant."""
 
-    extra_mass_kg: float = 0.0
     rotor_factor: float = 1.0
-    cda_factor: float = 1.0
-    payload_cda_m2_per_kg: float = 0.0
+    rotor_drag_coefficient: float = 0.0
+    drag_area_m2: float = 0.0
+    package_drag_area_m2: float = 0.0
+    avionics_power_w: float = 0.0
+    interference: float = 0.0
     ground_power_w: float = 0.0
     idle_power_w: float = 0.0
+    physics: str = "wake"
 
     def __post_init__(self) -> None:
         for k, v in asdict(self).items():
-            if not math.isfinite(v):
+            if k != "physics" and not math.isfinite(v):
                 raise ValueError(f"Calibration.{k} must be finite, got {v!r}")
-        if (
-            self.rotor_factor <= 0
-            or self.cda_factor <= 0
-            or self.extra_mass_kg < 0
-            or self.payload_cda_m2_per_kg < 0
-        ):
-            raise ValueError(f"Calibration out of range: {self}")
+        if self.physics not in PHYSICS_VARIANTS:
+            raise ValueError(
+                f"Calibration.physics must be one of {sorted(PHYSICS_VARIANTS)}, "
+                f"got {self.physics!r}"
+            )
+        if self.rotor_factor <= 0 or self.drag_area_m2 <= 0:
+            raise ValueError(f"Calibration out of range (factor and drag area > 0): {self}")
+        neg = [k for k in FIT_PARAMS[1:] if getattr(self, k) < 0]
+        if neg:
+            raise ValueError(f"Calibration: {', '.join(neg)} must be >= 0: {self}")
 
-    def as_dict(self) -> dict[str, float]:
+    def as_dict(self) -> dict[str, Any]:
         """Plain dict of the parameters."""
         return asdict(self)
 
 
 def apply_calibration(
-    spec: PlatformSpec,
-    cal: Calibration,
-    payload_kg: float = 0.0,
-    max_hover_thrust_share: float | None = None,
+    spec: PlatformSpec, cal: Calibration, payload_kg: float = 0.0
 ) -> PlatformSpec:
-    """A copy of ``spec`` with the calibration applied via :func:`dataclasses.replace`.
+    """A copy of ``spec`` with the calibration applied (mass unchanged).
 
-    Mass ``+ extra_mass_kg``; rotor induced-power factor and blade profile-drag coefficient
-    ``x rotor_factor``; drag area ``Cd A x cda_factor + payload_cda_m2_per_kg x payload_kg``
-    (stored in ``drag_coefficient`` on the unchanged frontal area, so the spec is specific to
-    that payload). ``max_hover_thrust_share`` optionally replaces the platform's feasibility
-    limit: the calibrated (effective) mass can exceed what the stock limit allows for payloads
-    the real vehicle demonstrably flew.
+    kappa and Cd0 ``x rotor_factor``; rotor drag, avionics and the variant's interference
+    parameter set; the drag area ``drag_area_m2`` plus ``package_drag_area_m2`` when
+    ``payload_kg > 0`` (stored in ``drag_coefficient`` on the unchanged frontal area, so the
+    spec is specific to carrying a package or not).
     """
-    share = max_hover_thrust_share
-    if share is None:
-        share = spec.max_hover_thrust_share
-    cda = spec.drag_coefficient * spec.frontal_area_m2 * cal.cda_factor
-    cda += cal.payload_cda_m2_per_kg * float(payload_kg)
+    cda = cal.drag_area_m2 + (cal.package_drag_area_m2 if payload_kg > 0.0 else 0.0)
     rot = spec.rotor
+    field = PHYSICS_VARIANTS[cal.physics]
+    shape = {"wake_interference": 0.0, "induced_mu_slope": 0.0}
+    if field is not None:
+        shape[field] = cal.interference
     return replace(
         spec,
-        max_hover_thrust_share=float(share),
-        mass_kg=spec.mass_kg + cal.extra_mass_kg,
         drag_coefficient=cda / spec.frontal_area_m2,
+        avionics_power_w=cal.avionics_power_w,
         rotor=replace(
             rot,
             induced_power_factor=rot.induced_power_factor * cal.rotor_factor,
             blade_cd0=rot.blade_cd0 * cal.rotor_factor,
+            rotor_drag_coefficient=cal.rotor_drag_coefficient,
+            **shape,
         ),
     )
+
+
+def figure_of_merit(spec: PlatformSpec, payload_kg: float = 0.0, rho: float = 1.2) -> float:
+    """Hover figure of merit of the rotors: ideal power / shaft power (induced + profile)."""
+    n = spec.n_rotors
+    t = spec.total_mass(payload_kg) * STANDARD_GRAVITY_MS2 / n
+    shaft = float(np.sum(rotor_shaft_power(spec, np.full(n, t), 0.0, 0.0, rho)[0])) / n
+    return float(ideal_hover_power(t, rho, spec.disc_area_per_rotor_m2) / shaft)
 
 
 def calibration_overrides(
-    spec: PlatformSpec, cal: Calibration, source: str, max_hover_thrust_share: float
+    spec: PlatformSpec, cal: Calibration, source: str, instrumented: PlatformSpec
 ) -> dict[str, Any]:
-    """The calibration as a planner overrides file (``sim.planner`` calibration hook).
+    """The calibration as a planner overrides file for the stock ``spec`` (e.g. ``m100``).
 
-    Returns ``{platform, parameters: {dotted PlatformSpec field: {value, source}}, notes}``,
-    the form ``uav-energy --calibration`` and the default ``results/exp1/<name>_calibrated.yaml``
-    accept. The payload drag area cannot be expressed as a payload-independent field and is
-    left out (stated in ``notes``); the ground powers describe the logger/ground phases of the
-    Rodrigues flights, not flight, and are left out too.
+    What transfers from the instrumented research vehicle to the stock airframe: rotor
+    efficiency, rotor drag, body drag area and the speed-shape parameter (same motors, props and
+    airframe). The mass stays the stock one (the research vehicle's extra mass is its logging
+    kit). The avionics load is transferred too (it is fitted jointly with the rotor efficiency,
+    correlation ~ -0.97, so the two only make sense together). The package drag is given as a
+    separate key for the planner's ``--payload-drag-area-m2`` default.
     """
-    cal_spec = apply_calibration(spec, cal, 0.0, max_hover_thrust_share)
+    if spec.rotor != instrumented.rotor or spec.n_rotors != instrumented.n_rotors:
+        raise ValueError(
+            f"calibration_overrides: {spec.name} and {instrumented.name} must share rotors "
+            "(the calibration's rotor factor multiplies their kappa and Cd0)"
+        )
+    cal_spec = apply_calibration(spec, cal, 0.0)
     fields = {
-        "mass_kg": cal_spec.mass_kg,
         "drag_coefficient": cal_spec.drag_coefficient,
-        "max_hover_thrust_share": cal_spec.max_hover_thrust_share,
+        "avionics_power_w": cal_spec.avionics_power_w,
         "rotor.induced_power_factor": cal_spec.rotor.induced_power_factor,
         "rotor.blade_cd0": cal_spec.rotor.blade_cd0,
+        "rotor.rotor_drag_coefficient": cal_spec.rotor.rotor_drag_coefficient,
+        "rotor.wake_interference": cal_spec.rotor.wake_interference,
+        "rotor.induced_mu_slope": cal_spec.rotor.induced_mu_slope,
     }
+    fm = figure_of_merit(cal_spec)
     return {
         "platform": spec.name,
         "parameters": {k: {"value": float(v), "source": source} for k, v in fields.items()},
+        "package_drag_area_m2": {"value": float(cal.package_drag_area_m2), "source": source},
         "notes": (
-            f"Effective parameters of the instrumented research M100 of Rodrigues et al. (2021): "
-            f"extra mass {cal.extra_mass_kg:.3f} kg, rotor factor {cal.rotor_factor:.4f}, "
-            f"drag-area factor {cal.cda_factor:.3f}. Not included: package drag "
-            f"{cal.payload_cda_m2_per_kg:.4f} m^2 per kg of payload (payload-specific)."
+            f"Efficiencies learned from the instrumented research M100 of Rodrigues et al. "
+            f"(2021) ({instrumented.name}, {instrumented.mass_kg:g} kg), physics variant "
+            f"{cal.physics!r}: rotor factor {cal.rotor_factor:.4f} (hover figure of merit "
+            f"{fm:.3f} at the stock mass), rotor drag coefficient "
+            f"{cal.rotor_drag_coefficient:.3f}, body drag area {cal.drag_area_m2:.4f} m^2, "
+            f"avionics {cal.avionics_power_w:.1f} W. Mass: the stock value of {spec.name}."
         ),
     }
-
-
-def measured_states(
-    samples: pd.DataFrame,
-    payload_kg: float,
-    environment: Environment,
-    grid_s: float = 1.0,
-    phases: tuple[str, ...] = _AIRBORNE,
-) -> pd.DataFrame:
-    """Measured flight states of one flight on a uniform time grid (airborne phases only).
-
-    Columns: ``t_s, payload_kg, rho, vax, vay, vaz`` (air-relative velocity, ENU, using the
-    environment's constant wind), ``ax, ay, az`` (acceleration, central differences of the
-    GPS velocity over one grid step), ``power_w`` (mean measured ``V I`` over the grid interval,
-    from the cumulative energy), ``phase``.
-    """
-    if grid_s <= 0:
-        raise ValueError(f"grid_s must be > 0, got {grid_s}")
-    t = samples["t_s"].to_numpy(float)
-    ph = samples["phase"].astype(str).to_numpy()
-    air = np.isin(ph, phases)
-    if air.sum() < 3:
-        raise ValueError("fewer than 3 airborne samples")
-    ta, tb = t[air][0], t[air][-1]
-    grid = np.arange(ta + grid_s, tb - grid_s, grid_s)
-    if len(grid) < 1:
-        raise ValueError("airborne window shorter than 3 grid steps")
-    vel = {c: samples[c].to_numpy(float) for c in ("vel_east_ms", "vel_north_ms", "vel_up_ms")}
-    v = np.column_stack([np.interp(grid, t, vel[c]) for c in vel])
-    vp = np.column_stack([np.interp(grid + 0.5 * grid_s, t, vel[c]) for c in vel])
-    vm = np.column_stack([np.interp(grid - 0.5 * grid_s, t, vel[c]) for c in vel])
-    acc = (vp - vm) / grid_s
-    pw = samples["power_w"].to_numpy(float)
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * (pw[1:] + pw[:-1]) * np.diff(t))])
-    e_hi = np.interp(grid + 0.5 * grid_s, t, cum)
-    e_lo = np.interp(grid - 0.5 * grid_s, t, cum)
-    h = np.interp(grid, t, samples["height_m"].to_numpy(float))
-    rho = np.array([environment.density(max(float(x), 0.0)) for x in h])
-    w = environment.wind_enu_ms
-    idx = np.searchsorted(t, grid, side="right") - 1
-    return pd.DataFrame(
-        {
-            "t_s": grid,
-            "payload_kg": payload_kg,
-            "rho": rho,
-            "vax": v[:, 0] - w[0],
-            "vay": v[:, 1] - w[1],
-            "vaz": v[:, 2] - w[2],
-            "ax": acc[:, 0],
-            "ay": acc[:, 1],
-            "az": acc[:, 2],
-            "power_w": (e_hi - e_lo) / grid_s,
-            "phase": ph[idx],
-        }
-    )
-
-
-def state_power(
-    spec: PlatformSpec, states: pd.DataFrame, payload_cda_m2_per_kg: float = 0.0
-) -> np.ndarray:
-    """Electrical power (W, battery terminals) of ``spec`` at each measured state.
-
-    Same per-rotor physics as :class:`sim.physics.power_chain.PowerChain` (without the battery,
-    since the measured ``V I`` is the terminal power); thrust from Newton (module docstring). The
-    drag area is ``spec``'s plus ``payload_cda_m2_per_kg`` times each state's payload.
-    """
-    n_rot = spec.n_rotors
-    pay, rho, vx, vy, vz, ax, ay, az = (
-        states[c].to_numpy(float)
-        for c in ("payload_kg", "rho", "vax", "vay", "vaz", "ax", "ay", "az")
-    )
-    m = spec.mass_kg + pay
-    cda = spec.drag_coefficient * spec.frontal_area_m2 + payload_cda_m2_per_kg * pay
-    dx, dy, dz = parasite_drag(vx, vy, vz, rho, cda)
-    # thrust = m (a + g e_z) minus the drag force (Newton, rotor H-force neglected)
-    tx = m * ax - dx
-    ty = m * ay - dy
-    tz = m * (az + STANDARD_GRAVITY_MS2) - dz
-    t_tot = np.sqrt(tx * tx + ty * ty + tz * tz)
-    sp = np.sqrt(vx * vx + vy * vy + vz * vz)
-    v_ax = (vx * tx + vy * ty + vz * tz) / t_tot
-    v_in = np.sqrt(np.maximum(sp * sp - v_ax * v_ax, 0.0))
-    shaft, _, _, omega, _ = rotor_shaft_power(spec, t_tot / n_rot, v_in, v_ax, rho)
-    p_m = motor_input_power(shaft, omega, spec.motor)
-    return esc_input_power(n_rot * p_m, spec.motor.esc_efficiency) + spec.avionics_power_w
 
 
 def fit_ground_powers(summary: pd.DataFrame) -> tuple[float, float]:
@@ -256,48 +203,152 @@ def fit_ground_powers(summary: pd.DataFrame) -> tuple[float, float]:
     return res[0], res[1]
 
 
+def observation_groups(states: pd.DataFrame) -> pd.DataFrame:
+    """``states`` with ``group`` (hover, climb, descent, cruise_steady, cruise_transient) and
+    ``obs`` (one observation: flight, group and, for steady cruise, the leg). Needs a ``flight``
+    column."""
+    ph = states["phase"].astype(str)
+    steady = states["steady"].astype(bool)
+    grp = np.select(
+        [ph.isin(["hover_start", "hover_end"]), ph == "takeoff", ph == "landing",
+         (ph == "cruise") & steady, ph == "cruise"],
+        list(_GROUPS),
+        default="other",
+    )  # fmt: skip
+    leg = np.where(grp == "cruise_steady", states["leg"].astype(int).astype(str), "")
+    obs = states["flight"].astype(int).astype(str) + "|" + grp + "|" + leg
+    return states.assign(group=grp, obs=obs)
+
+
+def _aggregate(states: pd.DataFrame, power: np.ndarray, tilt: np.ndarray) -> pd.DataFrame:
+    s = states.assign(model_power=power, model_tilt=tilt)
+    return s.groupby("obs", sort=True).agg(
+        group=("group", "first"),
+        n=("power_w", "size"),
+        power=("power_w", "mean"),
+        model_power=("model_power", "mean"),
+        tilt=("tilt_along", "mean"),
+        model_tilt=("model_tilt", "mean"),
+    )
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """A fitted calibration with its uncertainty and the fitted observations."""
+
+    calibration: Calibration
+    se: dict[str, float]
+    correlation: pd.DataFrame
+    scatter: dict[str, float]
+    at_bound: tuple[str, ...]
+    observations: pd.DataFrame
+    info: dict[str, Any]
+
+
+def _bounds(spec: PlatformSpec, cfg: Mapping[str, Any], physics: str, mass_kg: float):
+    """(names, lo, hi, x0, priors) of the free parameters."""
+    fm_lo, fm_hi = (float(x) for x in cfg["figure_of_merit"])
+    fm1 = figure_of_merit(spec, mass_kg - spec.mass_kg)
+    b = {"rotor_factor": (fm1 / fm_hi, fm1 / fm_lo)}
+    for k in ("rotor_drag_coefficient", "drag_area_m2", "package_drag_area_m2", "avionics_power_w"):
+        b[k] = tuple(float(x) for x in cfg["bounds"][k])
+    field = PHYSICS_VARIANTS[physics]
+    if field is not None:
+        b["interference"] = tuple(float(x) for x in cfg["bounds"][field])
+    names = [k for k in FIT_PARAMS if k in b]
+    lo = np.array([b[k][0] for k in names])
+    hi = np.array([b[k][1] for k in names])
+    x0 = np.clip(np.array([float(cfg.get("x0", {}).get(k, 0.5 * (b[k][0] + b[k][1])))
+                           for k in names]), lo, hi)  # fmt: skip
+    priors = {k: tuple(float(x) for x in v) for k, v in (cfg.get("priors") or {}).items()}
+    return names, lo, hi, x0, priors
+
+
 def fit_calibration(
     spec: PlatformSpec,
     states: pd.DataFrame,
-    bounds: dict[str, tuple[float, float]],
-    x0: dict[str, float] | None = None,
+    cfg: Mapping[str, Any],
+    physics: str = "wake",
     ground: tuple[float, float] = (0.0, 0.0),
-) -> tuple[Calibration, dict[str, Any]]:
-    """Least-squares fit of :data:`AIRBORNE_PARAMS` to ``states['power_w']``.
+    reweight: int = 2,
+) -> FitResult:
+    """Fit the calibration to concatenated :func:`measured_states` of the training flights.
 
-    Args:
-        spec: the stock platform.
-        states: concatenated :func:`measured_states` of the training flights.
-        bounds: ``{name: (lo, hi)}`` for each airborne parameter.
-        x0: start values (default: the middle of the bounds).
-        ground: (ground_power_w, idle_power_w) to store in the result.
+    ``cfg``: ``figure_of_merit`` (FM range), ``bounds`` (per parameter, and per interference
+    field), optional ``x0`` and ``priors`` (``{name: [mean, sd]}``), ``tilt_scale`` (the tilt
+    residual unit, e.g. 0.01).
 
-    Returns:
-        (calibration, info) with info = ``rmse_w, cost, nfev, n_states, success``.
+    Raises:
+        ValueError: no states, a missing ``flight`` column, or an unknown physics variant.
     """
-    missing = [k for k in AIRBORNE_PARAMS if k not in bounds]
-    if missing:
-        raise ValueError(f"bounds lack {missing}")
+    if physics not in PHYSICS_VARIANTS:
+        raise ValueError(f"physics must be one of {sorted(PHYSICS_VARIANTS)}, got {physics!r}")
     if len(states) == 0:
         raise ValueError("no training states to fit")
-    lo = np.array([bounds[k][0] for k in AIRBORNE_PARAMS], float)
-    hi = np.array([bounds[k][1] for k in AIRBORNE_PARAMS], float)
-    start = (np.array([x0[k] for k in AIRBORNE_PARAMS], float) if x0 else 0.5 * (lo + hi)).clip(
-        lo, hi
-    )
-    meas = states["power_w"].to_numpy(float)
+    if "flight" not in states.columns:
+        raise ValueError("states need a flight column")
+    st = observation_groups(states)
+    st = st[st["group"] != "other"].reset_index(drop=True)
+    mass = float(spec.mass_kg + st["payload_kg"].mean())
+    names, lo, hi, x0, priors = _bounds(spec, cfg, physics, mass)
+    tilt_scale = float(cfg.get("tilt_scale", 0.01))
+    scatter = dict.fromkeys((*_GROUPS, "tilt"), 1.0)
 
-    def resid(x: np.ndarray) -> np.ndarray:
-        cal = Calibration(*x)
-        return state_power(apply_calibration(spec, cal), states, cal.payload_cda_m2_per_kg) - meas
+    def calib(x: np.ndarray) -> Calibration:
+        kw = dict(zip(names, (float(v) for v in x), strict=True))
+        return Calibration(**kw, physics=physics, ground_power_w=ground[0], idle_power_w=ground[1])
 
-    sol = least_squares(resid, start, bounds=(lo, hi), x_scale=hi - lo, diff_step=1e-4)
-    cal = Calibration(*sol.x, ground_power_w=ground[0], idle_power_w=ground[1])
+    def model(x: np.ndarray) -> pd.DataFrame:
+        cal = calib(x)
+        s = apply_calibration(spec, cal, 0.0)
+        p, t = state_model(s, st, cal.package_drag_area_m2)
+        return _aggregate(st, p, t)
+
+    def residuals(x: np.ndarray) -> np.ndarray:
+        a = model(x)
+        rp = (a["model_power"] / a["power"] - 1.0) * 100.0
+        steady = (a["group"] == "cruise_steady").to_numpy()
+        rt = (a["model_tilt"] - a["tilt"]).to_numpy()[steady] / tilt_scale
+        rows = [rp.to_numpy() / a["group"].map(scatter).to_numpy(), rt / scatter["tilt"]]
+        for k, v in zip(names, x, strict=True):
+            if k in priors:
+                rows.append(np.array([(v - priors[k][0]) / priors[k][1]]))
+        return np.concatenate(rows)
+
+    for it in range(reweight + 1):
+        sol = least_squares(residuals, x0, bounds=(lo, hi), x_scale=hi - lo, diff_step=1e-4)
+        x0 = sol.x
+        if it < reweight:
+            a = model(sol.x)
+            rp = (a["model_power"] / a["power"] - 1.0) * 100.0
+            for g in _GROUPS:
+                k = (a["group"] == g).to_numpy()
+                if k.any():
+                    scatter[g] = float(np.sqrt(np.mean(rp.to_numpy()[k] ** 2)))
+            k = (a["group"] == "cruise_steady").to_numpy()
+            scatter["tilt"] = float(np.sqrt(np.mean(((a["model_tilt"] - a["tilt"]).to_numpy()[k] / tilt_scale) ** 2)))  # fmt: skip
+    cov = np.linalg.pinv(sol.jac.T @ sol.jac)
+    se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(se, se)
+    at_bound = tuple(k for k, v, a, b in zip(names, sol.x, lo, hi, strict=True)
+                     if min(v - a, b - v) < 1e-3 * (b - a))  # fmt: skip
+    cal = calib(sol.x)
+    obs = model(sol.x)
     info = {
-        "rmse_w": float(np.sqrt(np.mean(sol.fun**2))),
-        "cost": float(sol.cost),
+        "n_observations": len(obs),
+        "n_states": len(st),
         "nfev": int(sol.nfev),
-        "n_states": len(states),
         "success": bool(sol.success),
+        "figure_of_merit": figure_of_merit(apply_calibration(spec, cal), mass - spec.mass_kg),
+        "power_rms_pct": float(np.sqrt(np.mean((obs["model_power"] / obs["power"] - 1) ** 2)) * 100),
     }
-    return cal, info
+    return FitResult(
+        calibration=cal,
+        se=dict(zip(names, (float(v) for v in se), strict=True)),
+        correlation=pd.DataFrame(corr, index=names, columns=names),
+        scatter=scatter,
+        at_bound=at_bound,
+        observations=obs,
+        info=info,
+    )

@@ -29,13 +29,13 @@ from sim.analysis.cv import grouped_kfold
 from sim.data.phases import PhaseParams, segment
 from sim.data.prepare import phase_totals
 from sim.experiments.exp1.calibration import (
-    AIRBORNE_PARAMS,
     Calibration,
+    FitResult,
     apply_calibration,
     fit_calibration,
     fit_ground_powers,
-    measured_states,
 )
+from sim.experiments.exp1.states import measured_states
 from sim.experiments.exp1.replay import FlightReplay, ReplayParams, build_replay
 from sim.flight.runner import simulate
 from sim.models.paper import paper_energy_wh
@@ -51,6 +51,7 @@ __all__ = [
     "batch_flights",
     "build_replays",
     "fit_fold",
+    "training_states",
     "fit_summary",
     "paper_model_predictions",
     "peer_comparison",
@@ -129,21 +130,49 @@ def build_replays(
 
 @dataclass(frozen=True)
 class FoldFit:
-    """Result of :func:`fit_fold`: the calibration, fit diagnostics and training flights."""
+    """Result of :func:`fit_fold`: the fit (calibration, uncertainty) and training flights."""
 
     fold: int
-    calibration: Calibration
-    info: dict[str, Any]
+    fit: FitResult
     train_flights: tuple[int, ...]
 
+    @property
+    def calibration(self) -> Calibration:
+        """The fitted calibration."""
+        return self.fit.calibration
+
     def to_row(self) -> dict[str, Any]:
-        """One row of ``fit_parameters.csv``."""
-        return {
-            "fold": self.fold,
-            **self.calibration.as_dict(),
-            **{f"fit_{k}": v for k, v in self.info.items()},
-            "n_train_flights": len(self.train_flights),
-        }
+        """One row of ``fit_parameters.csv``: parameters, their standard errors, the
+        correlations (upper triangle, ``corr_<a>__<b>``), group scatters and diagnostics."""
+        f = self.fit
+        row: dict[str, Any] = {"fold": self.fold, **self.calibration.as_dict()}
+        row.update({f"se_{k}": v for k, v in f.se.items()})
+        names = list(f.correlation.index)
+        for i, a in enumerate(names):
+            for b in names[i + 1 :]:
+                row[f"corr_{a}__{b}"] = float(f.correlation.loc[a, b])
+        row.update({f"scatter_{k}": v for k, v in f.scatter.items()})
+        row.update({f"fit_{k}": v for k, v in f.info.items()})
+        row["fit_at_bound"] = ";".join(f.at_bound)
+        row["n_train_flights"] = len(self.train_flights)
+        return row
+
+
+def training_states(
+    replays: Mapping[int, tuple[FlightReplay, pd.DataFrame]], fit_cfg: Mapping[str, Any]
+) -> pd.DataFrame:
+    """Concatenated :func:`measured_states` of the given flights (with a ``flight`` column);
+    each flight's environment (wind, site, temperature) is its replay's."""
+    steady = fit_cfg.get("steady", {})
+    out = []
+    for f in sorted(replays):
+        rep, g = replays[f]
+        st = measured_states(
+            g, rep.payload_kg, rep.environment, float(fit_cfg["grid_s"]),
+            float(steady.get("accel_ms2", 0.3)), float(steady.get("vz_ms", 0.5)),
+        )  # fmt: skip
+        out.append(st.assign(flight=f))
+    return pd.concat(out, ignore_index=True)
 
 
 def fit_fold(
@@ -157,29 +186,16 @@ def fit_fold(
 ) -> FoldFit:
     """Calibrate on the flights NOT in ``fold`` (training folds only).
 
-    ``fit_cfg``: ``grid_s`` (state grid, s), ``bounds`` and ``x0`` per airborne parameter.
+    ``fit_cfg``: ``grid_s`` (state grid, s), ``physics`` (variant), ``figure_of_merit``,
+    ``bounds``, ``priors``, ``tilt_scale``, ``steady`` (see :func:`fit_calibration`).
     """
     if fold not in set(folds["fold"]):
         raise ValueError(f"fold {fold} not in the fold table")
     train = sorted(folds.loc[folds["fold"] != fold, "flight"].astype(int))
-    reps = build_replays(samples, summary, train, replay_params)
-    states = []
-    for f in train:
-        rep, g = reps[f]
-        st = measured_states(g, rep.payload_kg, rep.environment, float(fit_cfg["grid_s"]))
-        st["flight"] = f
-        states.append(st)
-    st = pd.concat(states, ignore_index=True)
+    st = training_states(build_replays(samples, summary, train, replay_params), fit_cfg)
     ground = fit_ground_powers(summary[summary["flight"].isin(train)])
-    bounds = {k: tuple(float(x) for x in fit_cfg["bounds"][k]) for k in AIRBORNE_PARAMS}
-    x0 = {k: float(fit_cfg["x0"][k]) for k in AIRBORNE_PARAMS}
-    cal, info = fit_calibration(spec, st, bounds, x0, ground)
-    info["at_bound"] = ";".join(
-        k
-        for k in AIRBORNE_PARAMS
-        if min(abs(getattr(cal, k) - b) for b in bounds[k]) < 1e-3 * (bounds[k][1] - bounds[k][0])
-    )
-    return FoldFit(fold, cal, info, tuple(train))
+    fit = fit_calibration(spec, st, fit_cfg, str(fit_cfg.get("physics", "wake")), ground)
+    return FoldFit(fold, fit, tuple(train))
 
 
 def _sim_phases(log: pd.DataFrame, speed_ms: float, phase_params: PhaseParams) -> dict:
@@ -202,7 +218,6 @@ def simulate_flights(
     replays: Mapping[int, tuple[FlightReplay, pd.DataFrame]],
     phase_params: PhaseParams,
     speed_by_flight: Mapping[int, float],
-    max_hover_thrust_share: float | None = None,
 ) -> pd.DataFrame:
     """Closed-loop replay of each flight; one row per flight (sorted by id).
 
@@ -213,7 +228,7 @@ def simulate_flights(
     rows = []
     for f in sorted(replays):
         rep, _ = replays[f]
-        cal_spec = apply_calibration(spec, calibration, rep.payload_kg, max_hover_thrust_share)
+        cal_spec = apply_calibration(spec, calibration, rep.payload_kg)
         res = simulate(
             cal_spec, rep.mission, rep.environment, seed=rep.seed, payload_kg=rep.payload_kg
         )

@@ -10,7 +10,7 @@ import pandas as pd
 from sim import io
 from sim.experiments.exp1.calibration import Calibration
 
-__all__ = ["calibration_from_csv", "read_samples", "write_csv_atomic"]
+__all__ = ["calibration_from_csv", "calibration_from_row", "read_samples", "write_csv_atomic"]
 
 
 def write_csv_atomic(frame: pd.DataFrame, target: str | os.PathLike[str]) -> None:
@@ -32,5 +32,10 @@ def calibration_from_csv(path: str | os.PathLike[str], fold: int) -> Calibration
     row = df[df["fold"] == fold]
     if len(row) != 1:
         raise ValueError(f"{path}: expected one row for fold {fold}, got {len(row)}")
-    r = row.iloc[0]
-    return Calibration(**{k: float(r[k]) for k in Calibration.__dataclass_fields__})
+    return calibration_from_row(row.iloc[0])
+
+
+def calibration_from_row(r: pd.Series) -> Calibration:
+    """A :class:`Calibration` from a row with its fields (``physics`` as text)."""
+    kw = {k: float(r[k]) for k in Calibration.__dataclass_fields__ if k != "physics"}
+    return Calibration(**kw, physics=str(r["physics"]))

@@ -3,7 +3,7 @@
 For Typhoon H480 and Octocopter the closed-loop optimum on the paper's grid sits at 16 m/s, the
 grid edge, so Table 4's ``v_opt_ms`` there is only a bound. This module extends each curve with
 the quasi-steady mission energy of the *same* physics as the closed loop (the trim power of
-:func:`sim.physics.power_chain.trim_power`, which the closed loop's power chain evaluates
+:func:`sim.physics.quasi_steady.trim_power`, which the closed loop's power chain evaluates
 every control step; checked against the closed-loop cruise energy in ``quasi_steady_check.csv``):
 
     E_ext(v) = P_trim(v) * d_cruise(v) / v / 3600 + E_nc(v)
@@ -38,7 +38,7 @@ from scipy.optimize import minimize_scalar
 from sim.models.paper import paper_breakdown
 from sim.physics.atmosphere import Environment
 from sim.physics.constants import J_PER_WH
-from sim.physics.power_chain import max_level_airspeed, trim_power
+from sim.physics.quasi_steady import max_level_airspeed, trim_power
 from sim.vehicle.spec import load_platform
 
 __all__ = ["extended_optimum", "paper_extended_optimum"]

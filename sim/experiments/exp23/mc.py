@@ -2,7 +2,7 @@
 
 Flying every parameter draw closed loop would cost ~20 s of wall time per curve and draw, so the
 parameter uncertainty is propagated through the quasi-steady mission energy of the *same*
-physics (``sim.physics.power_chain.trim_power``, which the closed loop's power chain evaluates every
+physics (``sim.physics.quasi_steady.trim_power``, which the closed loop's power chain evaluates every
 control step):
 
     E_qs(v) = P_trim(v) * t_cruise(v) / 3600 + E_nc(v) * P_hover / P_hover,nominal
@@ -31,7 +31,7 @@ from sim.experiments.exp23.points import seed_from_key
 from sim.models.paper import paper_energy_wh, paper_params
 from sim.physics.atmosphere import Environment
 from sim.physics.constants import J_PER_WH
-from sim.physics.power_chain import trim_power
+from sim.physics.quasi_steady import trim_power
 from sim.vehicle.spec import PlatformSpec, load_platform
 
 __all__ = ["draw_factors", "perturb", "qs_energy_wh", "quasi_steady_check"]

@@ -36,6 +36,9 @@ rotor:
   blade_cd0: {value: 0.022, source: "engineering estimate: profile drag giving hover FM ~ 0.71"}
   induced_power_factor: {value: 1.15, source: "Leishman, Principles of Helicopter Aerodynamics 2nd ed. (2006) sec 2.8"}
   profile_k: {value: 4.65, source: "Leishman 2006 sec 5.4 / Bramwell: K = 4.65 in (1 + K mu^2)"}
+  rotor_drag_coefficient: {value: 1.0, source: "literature synthesis (prior, refitted by Experiment 1): linear rotor drag k = 0.01-0.06 s/m at hover in the quadrotor literature (Faessler et al. 2018 code, RotorPy, Forster 2015 as implemented in gym-pybullet-drones, RotorS defaults), i.e. c = k Omega R = 0.7-2.1 for those rotors; notes/literature.md"}
+  wake_interference: {value: 0.5, source: "engineering estimate (prior, refitted by Experiment 1): rear rotors meet about half the fully developed wake of the front rotors in fast edgewise flight (physical limit 2)"}
+  induced_mu_slope: {value: 0.0, source: "0 = primary physics (constant kappa); nonzero only in the model-form alternative"}
 motor:
   kv_rpm_per_v: {value: 350.0, source: "DJI 3510 motor, 350 Kv (DJI M100 spec)"}
   resistance_ohm: {value: 0.12, source: "engineering estimate: winding resistance of 35xx 350-Kv outrunners"}
@@ -45,6 +48,7 @@ battery:
   cells_series: {value: 6, source: "DJI TB48D: 6S LiPo (LiHV), 22.8 V nominal"}
   capacity_ah: {value: 5.7, source: "DJI TB48D: 5700 mAh"}
   mass_kg: {value: 0.676, source: "DJI TB48D: 676 g (included in mass_kg)"}
+  rated_energy_wh: {value: 129.96, source: "DJI TB48D: 5700 mAh at 22.8 V nominal = 129.96 Wh (DJI SDK documentation: 130 Wh)"}
   r0_ohm: {value: 0.042, source: "engineering estimate: ~ 7 mOhm per 5.7 Ah cell incl. BMS and connector, 6 in series"}
   r1_ohm: {value: 0.025, source: "engineering estimate: ~ 0.6 R0"}
   c1_farad: {value: 1200.0, source: "engineering estimate: RC time constant ~ 30 s"}
@@ -53,8 +57,8 @@ battery:
     value: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]
     source: "grid for the OCV table (every 5 % state of charge)"
   ocv_v_per_cell:
-    value: [2.8138, 3.7281, 3.8959, 3.9338, 3.9494, 3.9614, 3.9734, 3.9862, 4.0001, 4.0154, 4.0324, 4.0513, 4.0724, 4.0959, 4.1221, 4.1513, 4.1836, 4.2194, 4.2589, 4.3023, 4.35]
-    source: "Chen & Rincon-Mora (2006), IEEE Trans. Energy Convers. 21(2):504-511, Eq. (6) polymer Li-ion OCV fit, tabulated every 5 % and scaled by 4.35/4.103 to a 4.35-V-full LiHV cell (TB48D full charge 26.1 V; scaling is an engineering adjustment)"
+    value: [1.7441, 3.2951, 3.5796, 3.644, 3.6704, 3.6908, 3.7112, 3.7328, 3.7564, 3.7825, 3.8113, 3.8434, 3.8791, 3.919, 3.9635, 4.0129, 4.0678, 4.1285, 4.1955, 4.2692, 4.35]
+    source: "Chen & Rincon-Mora (2006), IEEE Trans. Energy Convers. 21(2):504-511, Eq. (6) polymer Li-ion OCV fit V(s) = -1.031 exp(-35 s) + 3.685 + 0.2156 s - 0.1178 s^2 + 0.3201 s^3 (4.103 V full, 3.797 V mean), tabulated every 5 %, rescaled about full charge, v = 4.35 - 1.7985 (4.103 - V(s)), so that full charge is 4.35 V and the mean over 0-100 % SoC is 3.8 V: the table then stores the rated 129.96 Wh (capacity x nominal voltage); the rescaling is an engineering adjustment (the shape below ~10 % SoC is crude, but cut-off comes first)"
   reference_temperature_c: {value: 25.0, source: "temperature at which capacity and resistances are specified (engineering convention)"}
   capacity_temp_coeff_per_k: {value: 0.005, source: "engineering estimate: LiPo usable capacity ~ -0.5 %/K below 25 C (about 88 % at 0 C), a linear fit in the range reported for Li-polymer cells (e.g. Waag, Kabitz & Sauer 2013, Appl. Energy 102:885)"}
   capacity_factor_min: {value: 0.5, source: "engineering estimate: floor of the linear capacity fit (very cold)"}

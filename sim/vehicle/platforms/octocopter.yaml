@@ -32,6 +32,9 @@ rotor:
   blade_cd0: {value: 0.025, source: "engineering estimate: blade profile drag giving hover FM ~ 0.68"}
   induced_power_factor: {value: 1.15, source: "Leishman, Principles of Helicopter Aerodynamics 2nd ed. (2006) sec 2.8"}
   profile_k: {value: 4.65, source: "Leishman 2006 sec 5.4 / Bramwell: K = 4.65 in (1 + K mu^2)"}
+  rotor_drag_coefficient: {value: 0.0, source: "not in Choi (2026)'s parameterisation (isolated rotors, body drag only); the realistic parameter set carries the M100-learned value (rule transfer_platforms)"}
+  wake_interference: {value: 0.0, source: "not in Choi (2026)'s parameterisation; the realistic parameter set carries the M100-learned value"}
+  induced_mu_slope: {value: 0.0, source: "0 = primary physics (constant kappa); nonzero only in the model-form alternative"}
 motor:
   kv_rpm_per_v: {value: 250.0, source: "engineering estimate: Kv such that 12S no-load speed exceeds the max-thrust speed (~8500 rpm) by ~25 %"}
   resistance_ohm: {value: 0.08, source: "engineering estimate: heavy-lift 50xx-60xx outrunner winding resistance"}
@@ -41,6 +44,7 @@ battery:
   cells_series: {value: 12, source: "engineering estimate: 12S (44.4 V) is standard for 10-20 kg multirotors"}
   capacity_ah: {value: 22.0, source: "engineering estimate: two 6S 22 Ah packs in series (~5.5 kg, included in mass_kg)"}
   mass_kg: {value: 5.5, source: "engineering estimate: 2 x 6S 22 Ah LiPo ~ 2.75 kg each"}
+  rated_energy_wh: {value: 976.8, source: "engineering estimate: 12S 22 Ah at 44.4 V nominal (3.7 V/cell): 22 Ah x 44.4 V"}
   r0_ohm: {value: 0.030, source: "engineering estimate: ~ 2.5 mOhm per 22 Ah cell incl. wiring, 12 in series"}
   r1_ohm: {value: 0.018, source: "engineering estimate: ~ 0.6 R0"}
   c1_farad: {value: 2500.0, source: "engineering estimate: RC time constant ~ 45 s"}
@@ -49,8 +53,8 @@ battery:
     value: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]
     source: "grid for the OCV table (every 5 % state of charge)"
   ocv_v_per_cell:
-    value: [2.7168, 3.5996, 3.7615, 3.7982, 3.8132, 3.8248, 3.8364, 3.8487, 3.8622, 3.877, 3.8934, 3.9116, 3.932, 3.9547, 3.98, 4.0081, 4.0394, 4.0739, 4.112, 4.154, 4.2]
-    source: "Chen & Rincon-Mora (2006), IEEE Trans. Energy Convers. 21(2):504-511, Eq. (6) polymer Li-ion OCV fit V(s) = -1.031 exp(-35 s) + 3.685 + 0.2156 s - 0.1178 s^2 + 0.3201 s^3 (4.103 V at full), tabulated every 5 % and scaled by 4.20/4.103 to a 4.20-V-full LiPo cell (scaling is an engineering adjustment)"
+    value: [1.831, 3.241, 3.4997, 3.5582, 3.5822, 3.6007, 3.6192, 3.6389, 3.6604, 3.684, 3.7103, 3.7394, 3.7719, 3.8082, 3.8486, 3.8936, 3.9434, 3.9986, 4.0595, 4.1265, 4.2]
+    source: "Chen & Rincon-Mora (2006), IEEE Trans. Energy Convers. 21(2):504-511, Eq. (6) polymer Li-ion OCV fit V(s) = -1.031 exp(-35 s) + 3.685 + 0.2156 s - 0.1178 s^2 + 0.3201 s^3 (4.103 V full, 3.797 V mean), tabulated every 5 %, rescaled about full charge, v = 4.2 - 1.635 (4.103 - V(s)), so that full charge is 4.2 V and the mean over 0-100 % SoC is 3.7 V: the table then stores the rated 976.8 Wh (capacity x nominal voltage); the rescaling is an engineering adjustment (the shape below ~10 % SoC is crude, but cut-off comes first)"
   reference_temperature_c: {value: 25.0, source: "temperature at which capacity and resistances are specified (engineering convention)"}
   capacity_temp_coeff_per_k: {value: 0.005, source: "engineering estimate: LiPo usable capacity ~ -0.5 %/K below 25 C (about 88 % at 0 C), a linear fit in the range reported for Li-polymer cells (e.g. Waag, Kabitz & Sauer 2013, Appl. Energy 102:885)"}
   capacity_factor_min: {value: 0.5, source: "engineering estimate: floor of the linear capacity fit (very cold)"}

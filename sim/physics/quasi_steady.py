@@ -1,0 +1,244 @@
+"""Quasi-steady flight: thrust, attitude and electrical power for a required force.
+
+The closed loop (:mod:`sim.flight.runner`) integrates the rigid body and lets the controller find
+thrust and attitude. The quasi-steady path solves the same balance directly, for the states the
+closed loop would settle to: given the force the rotors must produce (``m (a + g e_z)`` minus
+the body drag) and the vehicle's velocity relative to the air, find the total thrust ``T`` (equal
+on every rotor) and the thrust axis ``z_b`` such that
+
+    T z_b + H(T, v_inplane) = F,   H = -c sum_i (T_i / (Omega R)_i) v_inplane
+
+where ``v_inplane`` is the part of the air-relative velocity in the rotor plane and ``c`` the
+in-plane force coefficient (profile H-force + rotor drag,
+:func:`sim.physics.aero.inplane_force_coefficient`). The balance is solved by a fixed number of
+fixed-point steps (the in-plane force is ~10 % of the thrust, so each step gains about one
+decimal; 40 steps reach machine precision), elementwise, so that an element's result never
+depends on the other elements of a batch. The power then comes from the same per-rotor physics as
+the closed loop's power chain (:func:`sim.physics.power_chain.rotor_shaft_power`, motor, ESC,
+avionics) at the battery terminals.
+
+Users: the calibration of Experiment 1 (measured states), :func:`trim_power` (level flight,
+power-vs-speed curves, the Monte Carlo of Experiment 2) and :func:`max_level_airspeed`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.physics.aero import inplane_force_coefficient, parasite_drag
+from sim.physics.atmosphere import Environment
+from sim.physics.constants import STANDARD_GRAVITY_MS2
+from sim.physics.power_chain import rotor_shaft_power
+from sim.physics.powertrain import esc_input_power, motor_input
+from sim.vehicle.spec import PlatformSpec
+
+__all__ = [
+    "QuasiSteady",
+    "TrimPoint",
+    "max_level_airspeed",
+    "quasi_steady",
+    "solve_thrust_attitude",
+    "trim_power",
+]
+
+_FIXED_POINT_STEPS = 40
+_BISECT_TOL_MS = 1e-3  # m/s, resolution of the maximum level airspeed
+
+
+def _norm(v: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.sum(v * v, axis=-1))
+
+
+def solve_thrust_attitude(spec: PlatformSpec, force_n, v_air_world, rho):
+    """(total thrust (...), thrust axis (..., 3)) producing ``force_n`` (..., 3) with the rotors'
+    in-plane force at air-relative velocity ``v_air_world`` (..., 3) (module docstring)."""
+    f = np.asarray(force_n, dtype=float)
+    v = np.asarray(v_air_world, dtype=float)
+    rho = np.asarray(rho, dtype=float)
+    rot = spec.rotor
+    n = spec.n_rotors
+    c = inplane_force_coefficient(
+        rot.solidity, rot.blade_cd0, rot.thrust_coefficient, rot.rotor_drag_coefficient
+    )
+    # sum_i T_i / (Omega R)_i at equal thrust T/n: n sqrt(C_T rho A T / n)
+    k = c * n * np.sqrt(rot.thrust_coefficient * rho * spec.disc_area_per_rotor_m2 / n)
+    rotor_f = f
+    for _ in range(_FIXED_POINT_STEPS):
+        t = _norm(rotor_f)
+        z = rotor_f / t[..., None]
+        v_in = v - np.sum(v * z, axis=-1)[..., None] * z
+        h = -(k * np.sqrt(t))[..., None] * v_in
+        rotor_f = f - h
+    t = _norm(rotor_f)
+    return t, rotor_f / t[..., None]
+
+
+@dataclass(frozen=True)
+class QuasiSteady:
+    """Quasi-steady state (arrays over the leading axes; powers in W, totals over rotors)."""
+
+    thrust_n: np.ndarray
+    thrust_axis: np.ndarray
+    v_axial_ms: np.ndarray
+    v_inplane_ms: np.ndarray
+    induced_power_w: np.ndarray
+    profile_power_w: np.ndarray
+    shaft_power_w: np.ndarray
+    motor_input_w: np.ndarray
+    electrical_power_w: np.ndarray
+
+
+def quasi_steady(spec: PlatformSpec, force_n, v_air_world, rho, nose_xy=None) -> QuasiSteady:
+    """Thrust, attitude and power for the required rotor force ``force_n`` (world, (..., 3)).
+
+    ``v_air_world`` (..., 3): the vehicle's velocity relative to the air; ``rho`` (...);
+    ``nose_xy`` (..., 2): the horizontal direction of the nose (body +x), which orients the rotor
+    layout against the airflow for the wake interference (default: into the horizontal
+    air-relative velocity, i.e. nose first).
+    """
+    v = np.asarray(v_air_world, dtype=float)
+    rho = np.asarray(rho, dtype=float)
+    t, z = solve_thrust_attitude(spec, force_n, v, rho)
+    v_ax = np.sum(v * z, axis=-1)
+    v_in_vec = v - v_ax[..., None] * z
+    v_in = _norm(v_in_vec)
+    if nose_xy is None:
+        hor = np.stack([v[..., 0], v[..., 1]], axis=-1)
+        hn = _norm(hor)
+        nose = np.where(hn[..., None] > 0, hor / np.where(hn > 0, hn, 1.0)[..., None], [1.0, 0.0])
+    else:
+        nose = np.asarray(nose_xy, dtype=float)
+    # body axes: x = nose projected on the rotor plane, y = z cross x
+    nx3 = np.concatenate([nose, np.zeros((*nose.shape[:-1], 1))], axis=-1)
+    xb = nx3 - np.sum(nx3 * z, axis=-1)[..., None] * z
+    xb = xb / _norm(xb)[..., None]
+    yb = np.cross(z, xb)
+    fx = np.sum(v_in_vec * xb, axis=-1)
+    fy = np.sum(v_in_vec * yb, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        flow = np.where(
+            v_in[..., None] > 0, np.stack([fx, fy], -1) / v_in[..., None], [1.0, 0.0]
+        )
+    n = spec.n_rotors
+    t_rot = np.repeat((t / n)[..., None], n, axis=-1)
+    shaft, p_ind, p_pro, omega, _ = rotor_shaft_power(
+        spec, t_rot, v_in[..., None], v_ax[..., None], rho[..., None], 0.0, flow
+    )
+    m = spec.motor
+    p_motor = motor_input(shaft, omega, m.kv_si, m.resistance_ohm, m.no_load_current_a)[0]
+    p_motor = np.sum(p_motor, axis=-1)
+    p_elec = esc_input_power(p_motor, m.esc_efficiency) + spec.avionics_power_w
+    return QuasiSteady(
+        thrust_n=t,
+        thrust_axis=z,
+        v_axial_ms=v_ax,
+        v_inplane_ms=v_in,
+        induced_power_w=np.sum(p_ind, axis=-1),
+        profile_power_w=np.sum(p_pro, axis=-1),
+        shaft_power_w=np.sum(shaft, axis=-1),
+        motor_input_w=p_motor,
+        electrical_power_w=p_elec,
+    )
+
+
+@dataclass(frozen=True)
+class TrimPoint:
+    """Quasi-steady level-flight trim at one airspeed (all powers in W, totals over rotors)."""
+
+    airspeed_ms: float
+    tilt_rad: float
+    thrust_per_rotor_n: float
+    parasite_drag_n: float
+    h_force_n: float
+    induced_power_w: float
+    profile_power_w: float
+    axial_power_w: float
+    shaft_power_w: float
+    motor_input_w: float
+    electrical_power_w: float
+
+
+def trim_power(
+    spec: PlatformSpec,
+    payload_kg: float,
+    airspeed_ms: float,
+    env: Environment | None = None,
+    height_m: float = 0.0,
+    rho: float | None = None,
+) -> TrimPoint:
+    """Level-flight trim at ``airspeed_ms`` (nose first, no wind, no acceleration).
+
+    :func:`quasi_steady` with the weight and the body drag ``1/2 rho Cd A V^2`` as the force the
+    rotors must balance. ``h_force_n`` is the magnitude of the rotors' in-plane force (profile
+    H-force and rotor drag, in the rotor plane); ``electrical_power_w`` the power the battery must deliver
+    (ESC input + avionics), before the battery's own internal losses.
+    """
+    if not (math.isfinite(airspeed_ms) and airspeed_ms >= 0.0):
+        raise ValueError(f"airspeed_ms must be finite and >= 0, got {airspeed_ms!r}")
+    env = env or Environment()
+    if rho is None:
+        rho = env.density(height_m)
+    w = spec.total_mass(payload_kg) * STANDARD_GRAVITY_MS2
+    v = float(airspeed_ms)
+    d = -float(parasite_drag(v, 0.0, 0.0, rho, spec.drag_coefficient * spec.frontal_area_m2)[0])
+    force = np.array([d, 0.0, w])
+    q = quasi_steady(spec, force, np.array([v, 0.0, 0.0]), np.asarray(rho))
+    z = q.thrust_axis
+    tilt = math.atan2(math.hypot(float(z[0]), float(z[1])), float(z[2]))
+    t = float(q.thrust_n)
+    inplane = force - t * z  # the rotors' in-plane force, in the rotor plane against the flow
+    return TrimPoint(
+        airspeed_ms=v,
+        tilt_rad=tilt,
+        thrust_per_rotor_n=t / spec.n_rotors,
+        parasite_drag_n=d,
+        h_force_n=float(np.sqrt(np.sum(inplane * inplane))),
+        induced_power_w=float(q.induced_power_w),
+        profile_power_w=float(q.profile_power_w),
+        axial_power_w=t * float(q.v_axial_ms),
+        shaft_power_w=float(q.shaft_power_w),
+        motor_input_w=float(q.motor_input_w),
+        electrical_power_w=float(q.electrical_power_w),
+    )
+
+
+def max_level_airspeed(
+    spec: PlatformSpec, payload_kg: float, env: Environment, height_m: float, cap_ms: float
+) -> tuple[float, str]:
+    """(largest level-flight airspeed within the tilt and thrust limits, the limiting one).
+
+    The trim (:func:`trim_power`, in-plane rotor forces included) may need at most
+    ``spec.max_tilt_deg`` of tilt and ``spec.max_thrust_per_rotor_n`` per rotor; both are
+    monotone in the airspeed, so the limit is found by bisection to 1 mm/s. The limit is
+    ``"tilt"``, ``"thrust"`` or ``"search bound"`` (when ``cap_ms`` itself is feasible).
+
+    Raises:
+        ValueError: ``cap_ms`` not positive, or the platform cannot hover with the payload.
+    """
+    if not (math.isfinite(cap_ms) and cap_ms > 0):
+        raise ValueError(f"cap_ms must be a positive number, got {cap_ms!r}")
+    tilt_max = math.radians(spec.max_tilt_deg)
+
+    def violated(v: float) -> str:
+        t = trim_power(spec, payload_kg, v, env=env, height_m=height_m)
+        if t.tilt_rad > tilt_max:
+            return "tilt"
+        if t.thrust_per_rotor_n > spec.max_thrust_per_rotor_n:
+            return "thrust"
+        return ""
+
+    if violated(0.0):
+        raise ValueError(f"{spec.name} with {payload_kg:g} kg cannot hover within its limits")
+    if not violated(cap_ms):
+        return cap_ms, "search bound"
+    lo, hi = 0.0, cap_ms
+    while hi - lo > _BISECT_TOL_MS:
+        mid = 0.5 * (lo + hi)
+        if violated(mid):
+            hi = mid
+        else:
+            lo = mid
+    return lo, violated(hi)
