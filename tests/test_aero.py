@@ -11,22 +11,22 @@ from scipy.optimize import brentq, fsolve
 
 from sim.physics.aero import (
     H_FORCE_PROFILE_K,
-    disc_overlap,
-    inplane_force_coefficient,
-    wake_alignment,
-    wake_interference_velocity,
-    wake_skew_sin2,
     advance_ratio,
+    disc_overlap,
     glauert_inflow_ratio,
     hover_induced_velocity,
     induced_power,
     induced_velocity,
     induced_velocity_ratio,
+    inplane_force_coefficient,
     parasite_drag_force,
     profile_power,
     rotor_inplane_force,
     tip_speed_from_thrust,
     vrs_empirical_ratio,
+    wake_alignment,
+    wake_interference_velocity,
+    wake_skew_sin2,
 )
 
 RHO, AREA = 1.225, 0.05

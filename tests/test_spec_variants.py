@@ -72,5 +72,7 @@ def test_rated_energy_must_match_the_ocv_table(tmp_path: pathlib.Path) -> None:
     raw = yaml.safe_load((PLATFORM_DIR / "m100.yaml").read_text())
     raw["battery"]["rated_energy_wh"] = {"value": 137.7, "source": "test: the old table's energy"}
     p = _write(tmp_path / "m100.yaml", raw)
-    with pytest.raises(PlatformError, match=r"stores 129.96 Wh .* battery.rated_energy_wh is 137.7 Wh"):
+    with pytest.raises(
+        PlatformError, match=r"stores 129.96 Wh .* battery.rated_energy_wh is 137.7 Wh"
+    ):
         load_platform(p)

@@ -119,9 +119,7 @@ def quasi_steady(spec: PlatformSpec, force_n, v_air_world, rho, nose_xy=None) ->
     fx = np.sum(v_in_vec * xb, axis=-1)
     fy = np.sum(v_in_vec * yb, axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
-        flow = np.where(
-            v_in[..., None] > 0, np.stack([fx, fy], -1) / v_in[..., None], [1.0, 0.0]
-        )
+        flow = np.where(v_in[..., None] > 0, np.stack([fx, fy], -1) / v_in[..., None], [1.0, 0.0])
     n = spec.n_rotors
     t_rot = np.repeat((t / n)[..., None], n, axis=-1)
     shaft, p_ind, p_pro, omega, _ = rotor_shaft_power(
@@ -173,8 +171,8 @@ def trim_power(
 
     :func:`quasi_steady` with the weight and the body drag ``1/2 rho Cd A V^2`` as the force the
     rotors must balance. ``h_force_n`` is the magnitude of the rotors' in-plane force (profile
-    H-force and rotor drag, in the rotor plane); ``electrical_power_w`` the power the battery must deliver
-    (ESC input + avionics), before the battery's own internal losses.
+    H-force and rotor drag, in the rotor plane); ``electrical_power_w`` the power the battery
+    must deliver (ESC input + avionics), before the battery's own internal losses.
     """
     if not (math.isfinite(airspeed_ms) and airspeed_ms >= 0.0):
         raise ValueError(f"airspeed_ms must be finite and >= 0, got {airspeed_ms!r}")

@@ -359,8 +359,10 @@ def _check_semantics(path: pathlib.Path, raw: dict[str, Any]) -> None:
             f"{path}: field battery.capacity_factor_min exceeds battery.capacity_factor_max"
         )
     rated = _v(bat, "rated_energy_wh")
-    stored = _v(bat, "capacity_ah") * _v(bat, "cells_series") * sum(
-        0.5 * (ocv[i] + ocv[i + 1]) * (soc[i + 1] - soc[i]) for i in range(len(soc) - 1)
+    stored = (
+        _v(bat, "capacity_ah")
+        * _v(bat, "cells_series")
+        * sum(0.5 * (ocv[i] + ocv[i + 1]) * (soc[i + 1] - soc[i]) for i in range(len(soc) - 1))
     )
     if abs(stored / rated - 1.0) > _RATED_ENERGY_TOLERANCE:
         raise PlatformError(

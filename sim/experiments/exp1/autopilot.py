@@ -19,7 +19,6 @@ builder uses in place of the logged ones (``sim.experiments.exp1.replay``).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -51,7 +50,9 @@ class AutopilotProfile:
 
     def as_dict(self) -> dict[str, float]:
         d = asdict(self)
-        d["hover_start_s_by_speed"] = ";".join(f"{s:g}:{h:.3f}" for s, h in self.hover_start_s_by_speed)
+        d["hover_start_s_by_speed"] = ";".join(
+            f"{s:g}:{h:.3f}" for s, h in self.hover_start_s_by_speed
+        )
         return d
 
 
@@ -66,9 +67,16 @@ def fit_autopilot(summary: pd.DataFrame, corner_holds: pd.Series | None = None) 
     Flights whose altitude varies in cruise are used for the holds but not for the climb and
     descent lines. ``corner_holds``: per-flight corner holds of the training replays (s).
     """
-    need = ["altitude_m", "speed_ms", "takeoff_duration_s", "landing_duration_s",
-            "hover_start_duration_s", "hover_end_duration_s", "ground_duration_s",
-            "idle_duration_s"]
+    need = [
+        "altitude_m",
+        "speed_ms",
+        "takeoff_duration_s",
+        "landing_duration_s",
+        "hover_start_duration_s",
+        "hover_end_duration_s",
+        "ground_duration_s",
+        "idle_duration_s",
+    ]
     missing = [c for c in need if c not in summary.columns]
     if missing:
         raise ValueError(f"fit_autopilot: summary lacks column(s) {missing}")
@@ -81,10 +89,14 @@ def fit_autopilot(summary: pd.DataFrame, corner_holds: pd.Series | None = None) 
     if not (s_c > 0 and s_d > 0):
         raise ValueError("fit_autopilot: climb/descent time does not grow with altitude")
     hs = summary.groupby("speed_ms")["hover_start_duration_s"].median()
-    corner = float(np.median(corner_holds)) if corner_holds is not None and len(corner_holds) else 0.0
+    corner = (
+        float(np.median(corner_holds)) if corner_holds is not None and len(corner_holds) else 0.0
+    )
     return AutopilotProfile(
-        climb_offset_s=a_c, climb_speed_ms=1.0 / s_c,
-        descent_offset_s=a_d, descent_speed_ms=1.0 / s_d,
+        climb_offset_s=a_c,
+        climb_speed_ms=1.0 / s_c,
+        descent_offset_s=a_d,
+        descent_speed_ms=1.0 / s_d,
         hover_start_s_by_speed=tuple((float(k), float(v)) for k, v in hs.items()),
         hover_end_s=float(summary["hover_end_duration_s"].median()),
         corner_hold_s=corner,
@@ -94,10 +106,16 @@ def fit_autopilot(summary: pd.DataFrame, corner_holds: pd.Series | None = None) 
     )
 
 
-def planned_timing(profile: AutopilotProfile, altitude_m: float, speed_ms: float) -> dict[str, float]:
+def planned_timing(
+    profile: AutopilotProfile, altitude_m: float, speed_ms: float
+) -> dict[str, float]:
     """Phase durations (s) the autopilot is expected to take for a mission."""
-    if not (math.isfinite(altitude_m) and altitude_m > 0 and math.isfinite(speed_ms) and speed_ms > 0):
-        raise ValueError(f"planned_timing: altitude {altitude_m!r} and speed {speed_ms!r} must be > 0")
+    if not (
+        math.isfinite(altitude_m) and altitude_m > 0 and math.isfinite(speed_ms) and speed_ms > 0
+    ):
+        raise ValueError(
+            f"planned_timing: altitude {altitude_m!r} and speed {speed_ms!r} must be > 0"
+        )
     return {
         "takeoff_s": profile.climb_offset_s + altitude_m / profile.climb_speed_ms,
         "hover_start_s": profile.hover_start_s(speed_ms),

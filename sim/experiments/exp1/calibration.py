@@ -326,7 +326,8 @@ def fit_calibration(
                 if k.any():
                     scatter[g] = float(np.sqrt(np.mean(rp.to_numpy()[k] ** 2)))
             k = (a["group"] == "cruise_steady").to_numpy()
-            scatter["tilt"] = float(np.sqrt(np.mean(((a["model_tilt"] - a["tilt"]).to_numpy()[k] / tilt_scale) ** 2)))  # fmt: skip
+            dt = (a["model_tilt"] - a["tilt"]).to_numpy()[k] / tilt_scale
+            scatter["tilt"] = float(np.sqrt(np.mean(dt**2)))
     cov = np.linalg.pinv(sol.jac.T @ sol.jac)
     se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -341,7 +342,9 @@ def fit_calibration(
         "nfev": int(sol.nfev),
         "success": bool(sol.success),
         "figure_of_merit": figure_of_merit(apply_calibration(spec, cal), mass - spec.mass_kg),
-        "power_rms_pct": float(np.sqrt(np.mean((obs["model_power"] / obs["power"] - 1) ** 2)) * 100),
+        "power_rms_pct": float(
+            np.sqrt(np.mean((obs["model_power"] / obs["power"] - 1) ** 2)) * 100
+        ),
     }
     return FitResult(
         calibration=cal,

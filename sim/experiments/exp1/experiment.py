@@ -35,8 +35,8 @@ from sim.experiments.exp1.calibration import (
     fit_calibration,
     fit_ground_powers,
 )
-from sim.experiments.exp1.states import measured_states
 from sim.experiments.exp1.replay import FlightReplay, ReplayParams, build_replay
+from sim.experiments.exp1.states import measured_states
 from sim.flight.runner import simulate
 from sim.models.paper import paper_energy_wh
 from sim.models.peers import Vehicle, cross_validate, make_peer_models
@@ -51,12 +51,12 @@ __all__ = [
     "batch_flights",
     "build_replays",
     "fit_fold",
-    "training_states",
     "fit_summary",
     "paper_model_predictions",
     "peer_comparison",
     "select_flights",
     "simulate_flights",
+    "training_states",
     "validation_table",
 ]
 

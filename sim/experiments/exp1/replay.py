@@ -209,7 +209,9 @@ def _environment(samples: pd.DataFrame, row: dict[str, Any], p: ReplayParams, wi
 def _speed(row: dict[str, Any]) -> float:
     speed = float(row["speed_ms"])
     if not (math.isfinite(speed) and speed > 0):
-        raise ValueError(f"flight {int(row['flight'])}: programmed speed must be > 0, got {speed!r}")
+        raise ValueError(
+            f"flight {int(row['flight'])}: programmed speed must be > 0, got {speed!r}"
+        )
     return speed
 
 
@@ -265,7 +267,9 @@ def build_replay(
     route = flight_route(samples, int(row["flight"]), p.tolerance_m, p.min_altitude_m)
     timing = logged_timing(samples, row)
     rep = _make(samples, row, p, route, timing, base_seed, "replay", wind=True)
-    rep.timing["airborne_real_s"] = timing.pre_cruise_s + float(timing.cruise_s) + timing.post_cruise_s
+    rep.timing["airborne_real_s"] = (
+        timing.pre_cruise_s + float(timing.cruise_s) + timing.post_cruise_s
+    )
     rep.timing["cruise_real_s"] = float(timing.cruise_s)
     return rep
 

@@ -87,7 +87,7 @@ def measured_states(
     acc = (vp - vm) / grid_s
     pw = samples["power_w"].to_numpy(float)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (pw[1:] + pw[:-1]) * np.diff(t))])
-    power = (np.interp(grid + 0.5 * grid_s, t, cum) - np.interp(grid - 0.5 * grid_s, t, cum))
+    power = np.interp(grid + 0.5 * grid_s, t, cum) - np.interp(grid - 0.5 * grid_s, t, cum)
     h = np.interp(grid, t, samples["height_m"].to_numpy(float))
     rho = np.array([environment.density(max(float(x), 0.0)) for x in h])
     w = environment.wind_enu_ms

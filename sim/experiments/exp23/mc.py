@@ -2,8 +2,8 @@
 
 Flying every parameter draw closed loop would cost ~20 s of wall time per curve and draw, so the
 parameter uncertainty is propagated through the quasi-steady mission energy of the *same*
-physics (``sim.physics.quasi_steady.trim_power``, which the closed loop's power chain evaluates every
-control step):
+physics (``sim.physics.quasi_steady.trim_power``, built from the per-rotor physics the closed
+loop's power chain evaluates every control step):
 
     E_qs(v) = P_trim(v) * t_cruise(v) / 3600 + E_nc(v) * P_hover / P_hover,nominal
 
