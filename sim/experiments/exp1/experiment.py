@@ -265,7 +265,8 @@ def validation_table(
 ) -> pd.DataFrame:
     """``validation_by_flight.csv``: real vs simulated energy and per-phase energies."""
     cols = ["flight", "route", "payload_g", "speed_ms", "altitude_m", "altitude_text"]
-    real = summary[[*cols, "energy_wh", "wind_speed_ms", "wind_from_deg", "airborne_duration_s"]]
+    extra = ["energy_wh", "wind_speed_ms", "wind_from_deg", "airborne_duration_s"]
+    real = summary[[*cols, *extra, "cruise_mean_airspeed_ms", "path_length_m"]]
     for ph in (*PHASES_COMPARED, "idle"):
         real = real.join(summary[[f"{ph}_energy_wh", f"{ph}_duration_s"]])
     out = folds[["flight", "fold"]].merge(real, on="flight").merge(sims, on="flight")

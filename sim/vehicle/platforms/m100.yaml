@@ -36,7 +36,7 @@ rotor:
   blade_cd0: {value: 0.022, source: "engineering estimate: profile drag giving hover FM ~ 0.71"}
   induced_power_factor: {value: 1.15, source: "Leishman, Principles of Helicopter Aerodynamics 2nd ed. (2006) sec 2.8"}
   profile_k: {value: 4.65, source: "Leishman 2006 sec 5.4 / Bramwell: K = 4.65 in (1 + K mu^2)"}
-  rotor_drag_coefficient: {value: 1.0, source: "literature synthesis (prior, refitted by Experiment 1): linear rotor drag k = 0.01-0.06 s/m at hover in the quadrotor literature (Faessler et al. 2018 code, RotorPy, Forster 2015 as implemented in gym-pybullet-drones, RotorS defaults), i.e. c = k Omega R = 0.7-2.1 for those rotors; notes/literature.md"}
+  rotor_drag_coefficient: {value: 1.0, source: "literature synthesis (prior, refitted by Experiment 1): linear rotor drag k = 0.01-0.06 s/m at hover in the quadrotor literature (Faessler et al. 2018 code, RotorPy, Forster 2015 as implemented in gym-pybullet-drones, RotorS defaults), i.e. c = k Omega R = 0.7-2.1 for those rotors; sim/vehicle/platforms/SOURCES.md"}
   wake_interference: {value: 0.5, source: "engineering estimate (prior, refitted by Experiment 1): rear rotors meet about half the fully developed wake of the front rotors in fast edgewise flight (physical limit 2)"}
   induced_mu_slope: {value: 0.0, source: "0 = primary physics (constant kappa); nonzero only in the model-form alternative"}
 motor:
