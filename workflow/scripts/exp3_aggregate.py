@@ -6,18 +6,14 @@ import sys
 import pandas as pd
 import yaml
 
-from sim.experiments.exp23.aggregate import concat_batches, exp3_tables, shared_rows
-from sim.io import write_csv_atomic
+from sim.experiments.exp23.aggregate import concat_batches, shared_rows
+from sim.experiments.exp23.exp3 import exp3_tables
+from sim.io import log_to_file, write_csv_atomic
 
 
 def main(smk) -> None:
     """Concatenate the batches and write the Experiment 3 tables."""
-    logging.basicConfig(
-        filename=smk.log[0],
-        level=logging.INFO,
-        force=True,
-        format="%(asctime)s %(levelname)s %(message)s",
-    )
+    log_to_file(smk.log[0])
     sim = concat_batches(
         [pd.read_csv(p, keep_default_na=True) for p in smk.input.batches]
         + shared_rows(smk.params.cfg, smk.params.exp2_cfg, smk.input.exp2_batches)
@@ -26,7 +22,7 @@ def main(smk) -> None:
         paper = yaml.safe_load(fh)
     out = exp3_tables(sim, smk.params.cfg, paper)
     write_csv_atomic(sim, smk.output.points)
-    for name in ("energy_vs_speed", "table3", "wind_optimal_speed", "densities"):
+    for name in ("scenario_curves", "table3", "wind_optimal_speed", "densities"):
         write_csv_atomic(out[name], getattr(smk.output, name))
     logging.info("exp3: %d closed-loop points, %d table rows", len(sim), len(out["table3"]))
 

@@ -37,7 +37,7 @@ from sim.experiments.exp1.delivery_mission import (
     Route,
     mission_from_timing,
 )
-from sim.flight.mission import simplify_track
+from sim.flight.trajectory import simplify_track
 from sim.physics.atmosphere import Environment
 
 __all__ = [
@@ -98,6 +98,12 @@ class ReplayParams:
         if cruise_speed_fraction is not None:
             kw["cruise_speed_fraction"] = float(cruise_speed_fraction)
         return cls(**kw)
+
+    @classmethod
+    def from_config(cls, replay: dict[str, Any], phases: dict[str, Any]) -> ReplayParams:
+        """From the config sections ``exp1.replay`` and ``data.phases``: the cruise-detection
+        threshold is the data layer's (``data.phases.cruise_speed_fraction``)."""
+        return cls.from_mapping(replay, phases["cruise_speed_fraction"])
 
 
 @dataclass(frozen=True)

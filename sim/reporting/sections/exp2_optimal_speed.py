@@ -1,6 +1,6 @@
 """Experiment 2 section: the optimal cruise speed per platform and payload (the paper's Table 4).
 
-Numbers from ``results/exp2/`` (table4.csv, energy_vs_speed.csv, quasi_steady_check.csv); the
+Numbers from ``results/exp2/`` (table4.csv, speed_curves.csv, quasi_steady_check.csv); the
 paper's values travel in table4.csv's ``paper_*`` columns (written from paper_values.yaml).
 Columns added to table4.csv later are ignored, except ``v_opt_extended_ms`` (and its energy
 ``e_min_extended_wh``), which is reported when present.
@@ -8,13 +8,13 @@ Columns added to table4.csv later are ignored, except ``v_opt_extended_ms`` (and
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
+from sim.flight.status import ExitStatus
 from sim.reporting.formatting import MISSING, Column, fixed, integer, join_words, num, plural
 from sim.reporting.registry import BuildContext, Section, figure_inputs
 from sim.reporting.sections._common import (
@@ -43,7 +43,15 @@ T4_COLUMNS = (
     "paper_e_min_lo_wh",
     "paper_e_min_hi_wh",
 )
-CURVE_COLUMNS = ("platform", "payload_kg", "speed_ms", "model", "energy_wh", "feasible")
+CURVE_COLUMNS = (
+    "platform",
+    "payload_kg",
+    "speed_ms",
+    "model",
+    "energy_wh",
+    "feasible",
+    "exit_status",
+)
 QS_COLUMNS = ("platform", "payload_kg", "speed_ms", "cruise_error_pct")
 EXTENDED = "v_opt_extended_ms"
 EXTENDED_E = "e_min_extended_wh"
@@ -52,32 +60,40 @@ EXTENDED_E = "e_min_extended_wh"
 def _inputs(config: Mapping[str, Any]) -> dict[str, str]:
     return {
         "table4": results_path(config, "exp2/table4.csv"),
-        "curves": results_path(config, "exp2/energy_vs_speed.csv"),
+        "curves": results_path(config, "exp2/speed_curves.csv"),
         "qs": results_path(config, "exp2/quasi_steady_check.csv"),
-        **figure_inputs("figure2", results_path(config, "exp2/figure2")),
+        **figure_inputs("figure2", results_path(config, "exp2/figures/figure2")),
     }
 
 
-#: Causes of infeasibility in the ``infeasible_reason`` texts written by sim.experiments:
-#: (regular expression, wording in the report).
-REASONS: tuple[tuple[str, str], ...] = (
-    (r"capacity x[\d.]+: battery depleted", "battery depleted even with the enlarged test pack"),
-    (
-        r"real battery: battery depleted",
-        "the real pack is depleted before the end (replayed on the simulated power)",
-    ),
-    (r"needs [\d.]+ Wh > pack [\d.]+ Wh", "the mission energy exceeds the pack's nominal capacity"),
-)
+#: Causes of infeasibility by :class:`sim.flight.status.ExitStatus` (the ``exit_status``
+#: column written by sim.experiments), in the report's words.
+STATUS_WORDS: dict[ExitStatus, str] = {
+    ExitStatus.INFEASIBLE: "hover would exceed the platform's thrust-share limit",
+    ExitStatus.DIVERGED: "the closed loop diverged",
+    ExitStatus.TILT_LIMIT: "the vehicle tilted beyond the divergence limit",
+    ExitStatus.ALTITUDE_LIMIT: "the vehicle climbed beyond the altitude limit",
+    ExitStatus.TRACKING_ERROR: "the tracking error exceeded its limit",
+    ExitStatus.WAYPOINT_MISSED: "a waypoint was not reached in time",
+    ExitStatus.GROUND_CONTACT: "ground contact in flight",
+    ExitStatus.NO_TOUCHDOWN: "no touchdown in time",
+    ExitStatus.TIME_LIMIT: "the simulated-time limit was reached",
+}
 
 
-def infeasible_reason(text: Any) -> str:
-    """The cause of an infeasible point in words, without its run-specific numbers (the first
-    matching entry of :data:`REASONS`; unknown texts are kept with their numbers masked)."""
-    s = "" if pd.isna(text) else str(text)
-    for pattern, words in REASONS:
-        if re.search(pattern, s):
-            return words
-    return re.sub(r"[-+]?\d+(\.\d+)?", "#", s).strip() or "not stated"
+def infeasible_reason(model: str, status: Any, energy_wh: Any) -> str:
+    """The cause of an infeasible point in words, from its model, exit status and energy."""
+    try:
+        st = ExitStatus(str(status))
+    except ValueError:
+        return "not stated"
+    if st is ExitStatus.BATTERY_DEPLETED:
+        if model == "paper":
+            return "the mission energy exceeds the pack's nominal capacity"
+        if pd.notna(energy_wh):  # flown to the end on the enlarged pack, replayed on the real one
+            return "the real pack is depleted before the end (replayed on the simulated power)"
+        return "battery depleted even with the enlarged test pack"
+    return STATUS_WORDS.get(st, str(st))
 
 
 def _speeds(values: pd.Series) -> str:
@@ -96,6 +112,116 @@ def _relation(stats: Mapping[str, float]) -> str:
     if stats["sim_v_hi"] < stats["paper_v_lo"]:
         return "all below"
     return "overlapping"
+
+
+def _extended_table(ctx: BuildContext, t4: pd.DataFrame, grid_max: float) -> tuple[Any, Any]:
+    """The optimum on the grid and on the extended range (table), and the edge cases' range."""
+    ext = None
+    ext_rows: list[dict[str, Any]] = []
+    for _, r in t4.iterrows():
+        label = f"{platform_name(r['platform'])}, {num(r['payload_kg'], 1)} kg"
+        v_ext = pd.to_numeric(pd.Series([r.get(EXTENDED)]), errors="coerce").iloc[0]
+        interior_ext = str(r.get("extended_interior", True)).strip().lower() in ("true", "1")
+        ext_rows.append(
+            {
+                "platform": "" if ext_rows and ext_rows[-1]["_label"] == label else label,
+                "_label": label,
+                "model": MODEL_NAMES.get(str(r["model"]), str(r["model"])),
+                "v_grid": num(r["v_opt_ms"], 1)
+                + ("" if as_bool(pd.Series([r["interior"]])).iloc[0] else "*"),
+                "v_ext": num(v_ext, 1) + ("" if interior_ext or pd.isna(v_ext) else "†"),
+                "e_ext": r.get(EXTENDED_E, float("nan")),
+                "v_max": r.get("v_max_feasible_ms", float("nan")),
+                "_edge": not as_bool(pd.Series([r["interior"]])).iloc[0],
+                "_v_ext": v_ext,
+                "_model": str(r["model"]),
+            }
+        )
+    ext_table = ctx.table(
+        "tab:exp2-extended",
+        f"Optimal cruise speed on the paper's grid (up to {num(grid_max, 0)} m/s) and on a "
+        "range extended to the platform's maximum level-flight speed (quasi-steady mission "
+        "energy of the same physics beyond the grid).",
+        [
+            Column("platform", "Platform, payload", numeric=False, css_class="nowrap"),
+            Column("model", "Model", numeric=False, css_class="nowrap"),
+            Column("v_grid", "Speed, grid", "m/s"),
+            Column("v_ext", "Speed, extended", "m/s"),
+            Column("e_ext", "Energy, extended", "Wh", fixed(1)),
+            Column("v_max", "Max. level speed", "m/s", fixed(1)),
+        ],
+        ext_rows,
+        notes="* : at the grid edge. † : at the end of the extended range. – : not computed.",
+    )
+    edge_ext = [
+        r["_v_ext"]
+        for r in ext_rows
+        if r["_edge"] and r["_model"] == "sim" and pd.notna(r["_v_ext"])
+    ]
+    if edge_ext:
+        ext = {"n": len(edge_ext), "lo": float(min(edge_ext)), "hi": float(max(edge_ext))}
+
+    return ext_table, ext
+
+
+def _infeasible(ctx: BuildContext, curves: pd.DataFrame) -> tuple[Any, dict[str, Any]]:
+    """Table of the speeds at which a mission is infeasible, and their causes."""
+    curves = curves.copy()
+    curves["_feasible"] = as_bool(curves["feasible"])
+    bad = curves[~curves["_feasible"]].copy()
+    bad["_reason"] = [
+        infeasible_reason(str(m), st, e)
+        for m, st, e in zip(bad["model"], bad["exit_status"], bad["energy_wh"], strict=True)
+    ]
+    irows: list[dict[str, Any]] = []
+    models = list(dict.fromkeys(curves["model"].astype(str)))
+    for (plat, payload), g in bad.groupby(["platform", "payload_kg"], sort=False):
+        row: dict[str, Any] = {"platform": platform_name(plat), "payload": payload}
+        for model in models:
+            row[f"speeds_{model}"] = _speeds(g.loc[g["model"].astype(str) == model, "speed_ms"])
+        irows.append(row)
+    reasons_by_model = {
+        MODEL_NAMES.get(m, m): join_words(
+            sorted(set(bad.loc[bad["model"].astype(str) == m, "_reason"]))
+        )
+        for m in models
+        if (bad["model"].astype(str) == m).any()
+    }
+    infeasible_table = None
+    if irows:
+        infeasible_table = ctx.table(
+            "tab:exp2-infeasible",
+            "Speeds at which the 5 km mission is infeasible with the platform's real battery.",
+            [
+                Column("platform", "Platform", numeric=False, css_class="nowrap"),
+                Column("payload", "Payload", "kg", fixed(1)),
+                *(
+                    Column(
+                        f"speeds_{m}",
+                        MODEL_NAMES.get(m, m),
+                        "m/s",
+                        numeric=False,
+                        css_class="nowrap",
+                        group="Infeasible speeds",
+                    )
+                    for m in models
+                ),
+            ],
+            irows,
+            notes="Why: "
+            + "; ".join(f"{m}: {r}" for m, r in reasons_by_model.items())
+            + ". – : none.",
+        )
+    infeasible = {
+        "n": len(bad),
+        "n_total": len(curves),
+        "v_max": float(bad["speed_ms"].max()) if len(bad) else float("nan"),
+        "reasons": sorted(set(bad["_reason"])),
+        "battery": str(curves["battery"].dropna().iloc[0])
+        if "battery" in curves.columns and curves["battery"].notna().any()
+        else "",
+    }
+    return infeasible_table, infeasible
 
 
 def build(ctx: BuildContext) -> dict[str, Any]:
@@ -184,107 +310,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "grid_min": grid_min,
         "grid_max": grid_max,
     }
-    ext = None
-    ext_table = None
-    if has_ext:
-        ext_rows: list[dict[str, Any]] = []
-        for _, r in t4.iterrows():
-            label = f"{platform_name(r['platform'])}, {num(r['payload_kg'], 1)} kg"
-            v_ext = pd.to_numeric(pd.Series([r.get(EXTENDED)]), errors="coerce").iloc[0]
-            interior_ext = str(r.get("extended_interior", True)).strip().lower() in ("true", "1")
-            ext_rows.append(
-                {
-                    "platform": "" if ext_rows and ext_rows[-1]["_label"] == label else label,
-                    "_label": label,
-                    "model": MODEL_NAMES.get(str(r["model"]), str(r["model"])),
-                    "v_grid": num(r["v_opt_ms"], 1)
-                    + ("" if as_bool(pd.Series([r["interior"]])).iloc[0] else "*"),
-                    "v_ext": num(v_ext, 1) + ("" if interior_ext or pd.isna(v_ext) else "†"),
-                    "e_ext": r.get(EXTENDED_E, float("nan")),
-                    "v_max": r.get("v_max_feasible_ms", float("nan")),
-                    "_edge": not as_bool(pd.Series([r["interior"]])).iloc[0],
-                    "_v_ext": v_ext,
-                    "_model": str(r["model"]),
-                }
-            )
-        ext_table = ctx.table(
-            "tab:exp2-extended",
-            f"Optimal cruise speed on the paper's grid (up to {num(grid_max, 0)} m/s) and on a "
-            "range extended to the platform's maximum level-flight speed (quasi-steady mission "
-            "energy of the same physics beyond the grid).",
-            [
-                Column("platform", "Platform, payload", numeric=False, css_class="nowrap"),
-                Column("model", "Model", numeric=False, css_class="nowrap"),
-                Column("v_grid", "Speed, grid", "m/s"),
-                Column("v_ext", "Speed, extended", "m/s"),
-                Column("e_ext", "Energy, extended", "Wh", fixed(1)),
-                Column("v_max", "Max. level speed", "m/s", fixed(1)),
-            ],
-            ext_rows,
-            notes="* : at the grid edge. † : at the end of the extended range. – : not computed.",
-        )
-        edge_ext = [
-            r["_v_ext"]
-            for r in ext_rows
-            if r["_edge"] and r["_model"] == "sim" and pd.notna(r["_v_ext"])
-        ]
-        if edge_ext:
-            ext = {"n": len(edge_ext), "lo": float(min(edge_ext)), "hi": float(max(edge_ext))}
-
-    # --- infeasible points --------------------------------------------------------------
-    curves = curves.copy()
-    curves["_feasible"] = as_bool(curves["feasible"])
-    bad = curves[~curves["_feasible"]].copy()
-    reason_col = "infeasible_reason" if "infeasible_reason" in curves.columns else None
-    bad["_reason"] = bad[reason_col].map(infeasible_reason) if reason_col else "not stated"
-    irows: list[dict[str, Any]] = []
-    models = list(dict.fromkeys(curves["model"].astype(str)))
-    for (plat, payload), g in bad.groupby(["platform", "payload_kg"], sort=False):
-        row: dict[str, Any] = {"platform": platform_name(plat), "payload": payload}
-        for model in models:
-            row[f"speeds_{model}"] = _speeds(g.loc[g["model"].astype(str) == model, "speed_ms"])
-        irows.append(row)
-    reasons_by_model = {
-        MODEL_NAMES.get(m, m): join_words(
-            sorted(set(bad.loc[bad["model"].astype(str) == m, "_reason"]))
-        )
-        for m in models
-        if (bad["model"].astype(str) == m).any()
-    }
-    infeasible_table = None
-    if irows:
-        infeasible_table = ctx.table(
-            "tab:exp2-infeasible",
-            "Speeds at which the 5 km mission is infeasible with the platform's real battery.",
-            [
-                Column("platform", "Platform", numeric=False, css_class="nowrap"),
-                Column("payload", "Payload", "kg", fixed(1)),
-                *(
-                    Column(
-                        f"speeds_{m}",
-                        MODEL_NAMES.get(m, m),
-                        "m/s",
-                        numeric=False,
-                        css_class="nowrap",
-                        group="Infeasible speeds",
-                    )
-                    for m in models
-                ),
-            ],
-            irows,
-            notes="Why: "
-            + "; ".join(f"{m}: {r}" for m, r in reasons_by_model.items())
-            + ". – : none.",
-        )
-    infeasible = {
-        "n": len(bad),
-        "n_total": len(curves),
-        "v_max": float(bad["speed_ms"].max()) if len(bad) else float("nan"),
-        "reasons": sorted(set(bad["_reason"])),
-        "battery": str(curves["battery"].dropna().iloc[0])
-        if "battery" in curves.columns and curves["battery"].notna().any()
-        else "",
-    }
+    ext_table, ext = _extended_table(ctx, t4, grid_max) if has_ext else (None, None)
+    infeasible_table, infeasible = _infeasible(ctx, curves)
     # --- quasi-steady check ---------------------------------------------------------------
     qerr = pd.to_numeric(qs["cruise_error_pct"], errors="coerce").abs()
     qcheck = {"max": float(qerr.max()), "n": int(qerr.notna().sum())}
