@@ -91,14 +91,22 @@ report:
 # Experiment 1: held-out validation on the DJI Matrice 100 route flights (Choi 2026 Table 2,
 # Figure 1). Method and evidence: sim/experiments/exp1/README.md.
 exp1:
-  platform: m100
+  # The vehicle that flew the flights (the instrumented research M100, 3.71 kg; its file's
+  # paper: block, inherited from m100, feeds the paper-model column) and the stock platform the
+  # planner's calibration file is written for (the efficiencies transfer, the mass does not).
+  platform: m100_rodrigues
+  planner_platform: m100
   # null = every eligible route flight; a list restricts to those ids (smoke runs).
   flights: null
   # (Flights whose log misses part of the mission cannot be replayed: data.floor.exclude_flags.)
   # Grouped K-fold: a group is one flight condition (speed, payload, altitude).
   folds: {k: 5, seed: 2026}
-  # Held-out flights of each fold are simulated in this many Snakemake jobs.
+  # Held-out flights of each fold are simulated in this many Snakemake jobs (per mode).
   batches_per_fold: 2
+  # Validation modes: replay = the log's timing and mean wind; plan = what a planner knows
+  # (route, programmed speed/altitude, payload, the autopilot's learned timing) with the mean
+  # measured wind; plan_calm = the same without wind.
+  modes: [replay, plan, plan_calm]
   # Base of the per-flight seeds (CRC32 of "exp1:<seed>:<flight>").
   seed: 0
   replay:
@@ -106,24 +114,38 @@ exp1:
     horizontal_accel_ms2: 2.0      # measured: 0.2 -> 0.8 x speed on the first leg, flights 8/14/80/171
     vertical_accel_ms2: 3.0        # PX4 MPC_ACC_DOWN_MAX default (vertical phases are long: weak effect)
     idle_after_s: 2.0              # motors-off tail of the simulated log (not counted)
-    temperature_c: 20.0            # not logged; used for months missing below
-    # Not logged either: climatological daytime temperature of the flight month, NOAA NCEI
-    # 1991-2020 normals, Pittsburgh Intl Airport, mean daily maximum (quoted from memory,
-    # +-1 C, not verified offline); the residuals drift with the month without it.
-    monthly_temperature_c: {4: 17.6, 5: 22.6, 6: 26.8, 7: 28.8, 8: 28.2, 9: 24.4, 10: 17.9}
     relative_humidity_pct: 60.0    # not logged; engineering estimate
     min_altitude_m: 1.0
-  # The calibrated (effective) mass exceeds the stock feasibility limit for the 500 g flights the
-  # real vehicle flew; the limit is relaxed for the replays (a control-margin rule, not physics).
-  max_hover_thrust_share: 0.85
+    # Temperature (not logged): diurnal cycle between the month's mean daily minimum (06:00) and
+    # maximum (15:00) at the flight's local start time. Monthly values for Pittsburgh from
+    # secondary climate pages (weather2visit.com max, world-guides.com min; the NOAA 1991-2020
+    # monthly table could not be read offline: sim/vehicle/platforms/SOURCES.md); constant_c for
+    # other months and for model: constant (the sensitivity run uses it).
+    climate:
+      model: diurnal
+      constant_c: 22.0
+      monthly_max_c: {4: 16.0, 5: 21.8, 6: 26.3, 7: 28.4, 8: 27.4, 9: 23.9, 10: 17.4}
+      monthly_min_c: {4: 4.0, 5: 9.0, 6: 14.0, 7: 16.0, 8: 16.0, 9: 12.0, 10: 6.0}
+      min_hour: 6.0
+      max_hour: 15.0
   fit:
     grid_s: 2.0                    # measured states resampled every 2 s (energy-preserving means)
+    physics: wake                  # primary physics variant (wake | advance_ratio | none)
+    # The alternatives fitted for the model-form spread of Experiments 2-3.
+    variants: [wake, advance_ratio, none]
+    figure_of_merit: [0.45, 0.80]  # hover FM range of small rotors (SOURCES.md): bounds the rotor factor
     bounds:
-      extra_mass_kg: [0.0, 3.0]
-      rotor_factor: [0.3, 3.0]     # x kappa and x blade Cd0 (1 = the m100.yaml estimates)
-      cda_factor: [0.1, 10.0]
-      payload_cda_m2_per_kg: [0.0, 0.5]
-    x0: {extra_mass_kg: 1.0, rotor_factor: 1.0, cda_factor: 1.5, payload_cda_m2_per_kg: 0.02}
+      rotor_drag_coefficient: [0.0, 3.0]   # c in H = c T mu; literature c = 0.7-2.1
+      drag_area_m2: [0.005, 0.3]           # body C_d A
+      package_drag_area_m2: [0.0, 0.05]    # parcel box (USPS Small Flat Rate Box ~0.02 m^2 frontal)
+      avionics_power_w: [10.0, 35.0]       # flight controller, datalink, logger: ~15-25 W
+      wake_interference: [0.0, 2.0]        # 2 = the fully developed wake (momentum theory)
+      induced_mu_slope: [0.0, 10.0]
+    x0: {rotor_drag_coefficient: 1.0, drag_area_m2: 0.05, package_drag_area_m2: 0.0, avionics_power_w: 20.0, wake_interference: 0.5, induced_mu_slope: 1.0}
+    priors:
+      avionics_power_w: [20.0, 5.0]        # component estimate (m100_rodrigues.yaml), mean and sd
+    tilt_scale: 0.01               # tilt residual unit (tan of the tilt; ~0.6 deg)
+    steady: {accel_ms2: 0.3, vz_ms: 0.5}  # steady cruise samples: |a_h| and |v_z| below these
   stats:
     tost_margin_pct: 5.0           # equivalence margin: +-5 % of the mean real energy
     n_boot: 2000

@@ -14,13 +14,12 @@ import yaml
 import sim.experiments.exp1.experiment as experiment
 from sim.data.phases import PhaseParams
 from sim.data.prepare import PrepParams, prepare_dataset
+from sim.experiments.exp1.autopilot import fit_autopilot
 from sim.experiments.exp1.calibration import (
-    AIRBORNE_PARAMS,
     Calibration,
     apply_calibration,
+    figure_of_merit,
     fit_calibration,
-    measured_states,
-    state_power,
 )
 from sim.experiments.exp1.experiment import (
     assign_folds,
@@ -30,7 +29,8 @@ from sim.experiments.exp1.experiment import (
     simulate_flights,
     validation_table,
 )
-from sim.experiments.exp1.replay import ReplayParams, build_replay, flight_seed
+from sim.experiments.exp1.replay import ReplayParams, build_plan, build_replay, flight_seed
+from sim.experiments.exp1.states import measured_states, state_model
 from sim.vehicle.spec import load_platform
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,13 +38,16 @@ FIXTURES = ROOT / "tests" / "fixtures" / "rodrigues"
 CFG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 REPLAY = ReplayParams.from_config(CFG["exp1"]["replay"], CFG["data"]["phases"])
 PHASES = PhaseParams.from_mapping(CFG["data"]["phases"])
-SPEC = load_platform("m100")
+SPEC = load_platform("m100_rodrigues")
+FIT = CFG["exp1"]["fit"]
 # A plausible calibration (the order of magnitude the full run fits); only an input here.
 CAL = Calibration(
-    extra_mass_kg=1.6,
-    rotor_factor=1.0,
-    cda_factor=2.5,
-    payload_cda_m2_per_kg=0.04,
+    rotor_factor=1.05,
+    rotor_drag_coefficient=0.95,
+    drag_area_m2=0.05,
+    package_drag_area_m2=0.002,
+    avionics_power_w=30.0,
+    interference=0.5,
     ground_power_w=85.0,
     idle_power_w=0.5,
 )
@@ -103,56 +106,78 @@ def test_replay_params_reject_unknown_keys() -> None:
 
 
 # ----------------------------------------------------------------------------- calibration
-def test_apply_calibration_neutral_and_payload_drag() -> None:
-    same = apply_calibration(SPEC, Calibration())
-    assert same.mass_kg == SPEC.mass_kg and same.rotor == SPEC.rotor
-    assert same.drag_coefficient == pytest.approx(SPEC.drag_coefficient)
-    cal = replace(CAL, payload_cda_m2_per_kg=0.05)
-    s = apply_calibration(SPEC, cal, payload_kg=0.5, max_hover_thrust_share=0.85)
-    cda = SPEC.drag_coefficient * SPEC.frontal_area_m2 * cal.cda_factor + 0.05 * 0.5
-    assert s.drag_coefficient * s.frontal_area_m2 == pytest.approx(cda)
-    assert s.mass_kg == pytest.approx(SPEC.mass_kg + 1.6)
-    assert s.rotor.induced_power_factor == SPEC.rotor.induced_power_factor * cal.rotor_factor
-    assert s.max_hover_thrust_share == 0.85
-    with pytest.raises(ValueError):
-        Calibration(cda_factor=-1.0)
+def test_apply_calibration_sets_efficiencies_not_mass() -> None:
+    s = apply_calibration(SPEC, CAL, payload_kg=0.5)
+    assert s.mass_kg == SPEC.mass_kg  # mass comes from the platform file, never fitted
+    assert s.drag_coefficient * s.frontal_area_m2 == pytest.approx(0.05 + 0.002)
+    assert apply_calibration(
+        SPEC, CAL, 0.0
+    ).drag_coefficient * SPEC.frontal_area_m2 == pytest.approx(0.05)
+    assert s.rotor.induced_power_factor == SPEC.rotor.induced_power_factor * 1.05
+    assert s.rotor.blade_cd0 == SPEC.rotor.blade_cd0 * 1.05
+    assert s.rotor.rotor_drag_coefficient == 0.95 and s.rotor.wake_interference == 0.5
+    assert s.avionics_power_w == 30.0
+    alt = apply_calibration(SPEC, replace(CAL, physics="advance_ratio", interference=2.0))
+    assert alt.rotor.induced_mu_slope == 2.0 and alt.rotor.wake_interference == 0.0
+    none = apply_calibration(SPEC, replace(CAL, physics="none"))
+    assert none.rotor.induced_mu_slope == 0.0 and none.rotor.wake_interference == 0.0
+    # the rotor factor divides the hover figure of merit
+    assert figure_of_merit(s) == pytest.approx(figure_of_merit(SPEC) / 1.05, rel=1e-9)
+    with pytest.raises(ValueError, match="must be >= 0"):
+        Calibration(drag_area_m2=0.05, rotor_drag_coefficient=-1.0)
+    with pytest.raises(ValueError, match="physics must be one of"):
+        Calibration(drag_area_m2=0.05, physics="magic")
 
 
-def test_state_power_hover_matches_power_chain_trim() -> None:
+def test_state_model_hover_matches_trim() -> None:
     """At rest in still air the state model is the trim hover power of the same physics."""
     from sim.physics.quasi_steady import trim_power
 
     st = pd.DataFrame(
         {"payload_kg": [0.0], "rho": [1.2], "vax": [0.0], "vay": [0.0], "vaz": [0.0],
-         "ax": [0.0], "ay": [0.0], "az": [0.0]}
+         "ax": [0.0], "ay": [0.0], "az": [0.0], "nose_x": [1.0], "nose_y": [0.0]}
     )  # fmt: skip
-    p = state_power(SPEC, st)[0]
-    assert p == pytest.approx(trim_power(SPEC, 0.0, 0.0, rho=1.2).electrical_power_w, rel=1e-9)
+    p, _ = state_model(SPEC, st)
+    assert p[0] == pytest.approx(trim_power(SPEC, 0.0, 0.0, rho=1.2).electrical_power_w, rel=1e-9)
+
+
+def test_measured_tilt_of_flight_171_is_the_drag_it_flies_against(fixture_data) -> None:
+    g, row = _flight(fixture_data, 171)
+    rep = build_replay(g, row, REPLAY)
+    st = measured_states(g, 0.0, rep.environment, grid_s=2.0)
+    steady = st[st["steady"]]
+    assert len(steady) >= 3 and set(steady["phase"]) == {"cruise"}  # short legs at 12 m/s
+    # 12 m/s programmed: the M100 leans ~10-16 deg into the airflow (tan 0.18-0.29)
+    assert 0.15 < steady["tilt_along"].median() < 0.32
+    _, tilt = state_model(apply_calibration(SPEC, CAL), steady, 0.0)
+    assert np.median(tilt) == pytest.approx(steady["tilt_along"].median(), abs=0.05)
 
 
 def test_calibration_recovers_known_parameters(fixture_data) -> None:
-    """Synthetic powers from known parameters on real flight-171 states, three payloads and
-    two speed scalings: the least-squares fit recovers the parameters."""
+    """Synthetic powers and tilts from known parameters on real flight-171 states, three
+    payloads and two speed scalings: the fit recovers the parameters within their errors."""
     g, row = _flight(fixture_data, 171)
     rep = build_replay(g, row, REPLAY)
     base = measured_states(g, 0.0, rep.environment, grid_s=2.0)
     frames = []
-    for pay in (0.0, 0.25, 0.5):
-        for scale in (0.5, 1.0):
-            st = base.copy()
-            st["payload_kg"] = pay
-            for c in ("vax", "vay", "ax", "ay"):
-                st[c] *= scale
-            frames.append(st)
+    for k, (pay, scale) in enumerate((p, s) for p in (0.0, 0.25, 0.5) for s in (0.6, 1.0)):
+        st = base.copy().assign(payload_kg=pay, flight=k)
+        for c in ("vax", "vay", "ax", "ay"):
+            st[c] *= scale
+        frames.append(st)
     st = pd.concat(frames, ignore_index=True)
-    truth = Calibration(extra_mass_kg=1.2, rotor_factor=1.1, cda_factor=2.0,
-                        payload_cda_m2_per_kg=0.08)  # fmt: skip
-    st["power_w"] = state_power(apply_calibration(SPEC, truth), st, truth.payload_cda_m2_per_kg)
-    bounds = {k: tuple(CFG["exp1"]["fit"]["bounds"][k]) for k in AIRBORNE_PARAMS}
-    cal, info = fit_calibration(SPEC, st, bounds, CFG["exp1"]["fit"]["x0"])
-    assert info["rmse_w"] < 0.05
-    for k in AIRBORNE_PARAMS:
-        assert getattr(cal, k) == pytest.approx(getattr(truth, k), rel=0.02), k
+    truth = replace(CAL, ground_power_w=0.0, idle_power_w=0.0)
+    p, t = state_model(apply_calibration(SPEC, truth), st, truth.package_drag_area_m2)
+    st["power_w"], st["tilt_along"] = p, t
+    fit = fit_calibration(SPEC, st, {**FIT, "priors": {}}, "wake")
+    assert fit.info["power_rms_pct"] < 0.05
+    for k in ("rotor_factor", "rotor_drag_coefficient", "drag_area_m2", "interference"):
+        assert getattr(fit.calibration, k) == pytest.approx(getattr(truth, k), rel=0.03), k
+    assert fit.correlation.shape == (6, 6) and set(fit.se) == set(fit.correlation.index)
+    # bounds: a figure of merit outside 0.45-0.8 is out of reach of the rotor factor
+    bad = st.assign(power_w=st["power_w"] * 1.8)
+    worse = fit_calibration(SPEC, bad, {**FIT, "priors": {}}, "wake")
+    assert "rotor_factor" in worse.at_bound or worse.info["figure_of_merit"] >= 0.45 - 1e-9
 
 
 # ----------------------------------------------------------------------------------- folds
@@ -210,6 +235,7 @@ def test_fit_fold_uses_training_flights_only(fixture_data, monkeypatch) -> None:
     monkeypatch.setattr(experiment, "fit_ground_powers", spy_ground)
     test = set(folds.loc[folds["fold"] == 0, "flight"])
     fit = fit_fold(SPEC, samples, summary, folds, 0, REPLAY, CFG["exp1"]["fit"])
+    assert fit.autopilot is not None and fit.autopilot.n_flights == len(fit.train_flights)
     assert seen and not (set(seen) & test)
     assert ground_seen and not (set(ground_seen) & test)
     assert not (set(fit.train_flights) & test)
@@ -220,7 +246,7 @@ def test_fit_fold_uses_training_flights_only(fixture_data, monkeypatch) -> None:
 def test_end_to_end_replay_of_flight_171(fixture_data) -> None:
     samples, summary = fixture_data
     reps = experiment.build_replays(samples, summary, [171], REPLAY)
-    sims = simulate_flights(SPEC, CAL, reps, PHASES, {171: 12.0}, 0.85)
+    sims = simulate_flights(SPEC, CAL, reps, PHASES, {171: 12.0})
     assert bool(sims.loc[0, "sim_success"]), sims.loc[0, "sim_reason"]
     folds = pd.DataFrame({"flight": [171], "fold": [0], "group": ["x"]})
     v = validation_table(summary, folds, sims)
@@ -234,15 +260,46 @@ def test_end_to_end_replay_of_flight_171(fixture_data) -> None:
     )
     for ph in ("takeoff", "cruise", "landing"):
         assert row[f"sim_{ph}_wh"] > 0 and row[f"real_{ph}_wh"] > 0
-    again = simulate_flights(SPEC, CAL, reps, PHASES, {171: 12.0}, 0.85)
+    again = simulate_flights(SPEC, CAL, reps, PHASES, {171: 12.0})
     pd.testing.assert_frame_equal(sims.drop(columns="wall_s"), again.drop(columns="wall_s"))
 
 
-def test_replay_temperature_of_the_flight_month(fixture_data) -> None:
-    p = ReplayParams.from_mapping({**CFG["exp1"]["replay"], "monthly_temperature_c": {5: 11.0}})
-    assert p.temperature_for("2019-05-06") == 11.0
-    assert p.temperature_for("2019-12-01") == p.temperature_c  # month not in the table
-    assert p.temperature_for("not a date") == p.temperature_c
+def test_replay_temperature_from_the_climate_model(fixture_data) -> None:
     g, row = _flight(fixture_data, 171)
-    rep = build_replay(g, {**row.to_dict(), "date": "2019-05-06"}, p)
-    assert rep.environment.temperature_c == 11.0
+    rep = build_replay(g, {**row.to_dict(), "date": "2019-06-11", "local_time": "15:00"}, REPLAY)
+    assert rep.environment.temperature_c == pytest.approx(26.3)  # June mean daily maximum
+    rep = build_replay(g, {**row.to_dict(), "date": "2019-06-11", "local_time": "06:00"}, REPLAY)
+    assert rep.environment.temperature_c == pytest.approx(14.0)  # June mean daily minimum
+
+
+def test_plan_of_flight_171_knows_no_logged_timing(fixture_data) -> None:
+    g, row = _flight(fixture_data, 171)
+    fake = pd.DataFrame(
+        {"altitude_m": [25.0, 50.0, 100.0], "speed_ms": [12.0, 12.0, 12.0],
+         "takeoff_duration_s": [11.6, 19.9, 36.6], "landing_duration_s": [21.4, 31.0, 50.0],
+         "hover_start_duration_s": 7.0, "hover_end_duration_s": 4.0, "ground_duration_s": 3.7,
+         "idle_duration_s": 36.0}
+    )  # fmt: skip
+    ap = fit_autopilot(fake, pd.Series([1.6]))
+    plan = build_plan(g, row, ap, REPLAY)
+    calm = build_plan(g, row, ap, REPLAY, with_wind=False)
+    m = plan.mission
+    assert plan.mode == "plan" and m.altitudes_m == (25.0,) * len(m.altitudes_m)  # programmed
+    assert m.corner_hold_s == pytest.approx(1.6)
+    assert plan.ground_s == pytest.approx(3.7) and plan.idle_s == pytest.approx(36.0)
+    assert calm.environment.wind_enu_ms == (0.0, 0.0, 0.0)
+    assert plan.environment.wind_enu_ms[:2] == (row["wind_east_ms"], row["wind_north_ms"])
+    # the same plan whatever the log's durations say: change them, nothing moves
+    g2 = g.copy()
+    g2.loc[g2["phase"] == "hover_start", "phase"] = "cruise"
+    assert build_plan(g2, row, ap, REPLAY).mission.hover_start_s == pytest.approx(m.hover_start_s)
+    replay = build_replay(g, row, REPLAY)
+    assert replay.mission.hover_start_s != pytest.approx(m.hover_start_s)
+
+
+def test_build_replays_modes(fixture_data) -> None:
+    samples, summary = fixture_data
+    with pytest.raises(ValueError, match="mode must be one of"):
+        experiment.build_replays(samples, summary, [171], REPLAY, mode="guess")
+    with pytest.raises(ValueError, match="needs the autopilot"):
+        experiment.build_replays(samples, summary, [171], REPLAY, mode="plan")

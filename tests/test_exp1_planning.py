@@ -133,3 +133,10 @@ def test_condition_mean_and_true_mean_correction() -> None:
     est = true_mean_mape(big.energy_wh.to_numpy(), cmb.pred.to_numpy(), cmb.n_group.to_numpy())
     assert loo == pytest.approx(true * np.sqrt(1.5), rel=0.05)  # LOO of 3 inflates sd by sqrt(3/2)
     assert est == pytest.approx(true, rel=0.05)
+
+
+def test_autopilot_with_one_altitude_goes_through_the_origin() -> None:
+    s = _summary().assign(altitude_m=50.0, takeoff_duration_s=20.0, landing_duration_s=25.0)
+    ap = fit_autopilot(s)
+    assert ap.climb_offset_s == 0.0 and ap.climb_speed_ms == pytest.approx(2.5)
+    assert ap.descent_speed_ms == pytest.approx(2.0)

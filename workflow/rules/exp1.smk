@@ -9,6 +9,7 @@ EXP1 = f"{RESULTS}/exp1"
 EXP1_RES = f"{RESOURCES}/exp1"
 EXP1_FOLDS = list(range(int(config["exp1"]["folds"]["k"])))
 EXP1_BATCHES = list(range(int(config["exp1"]["batches_per_fold"])))
+EXP1_MODES = list(config["exp1"]["modes"])
 # The library is an input too, so that editing it reruns the experiment (Snakemake's code
 # trigger only sees the script file itself).
 EXP1_CODE = sorted(str(p) for p in Path("sim/experiments/exp1").glob("*.py"))
@@ -40,6 +41,7 @@ rule exp1_fit:
         code=EXP1_CODE,
     output:
         fit=f"{EXP1_RES}/fit_{{fold}}.csv",
+        autopilot=f"{EXP1_RES}/autopilot_{{fold}}.json",
     params:
         exp1=config["exp1"],
         phases=config["data"]["phases"],
@@ -54,21 +56,26 @@ rule exp1_fit:
 
 
 rule exp1_simulate:
+    wildcard_constraints:
+        mode="replay|plan_calm|plan",
+        fold=r"\d+",
+        batch=r"\d+",
     input:
         summary=rules.prepare_flights.output.summary,
         samples=rules.prepare_flights.output.samples,
         folds=rules.exp1_folds.output.folds,
         fit=f"{EXP1_RES}/fit_{{fold}}.csv",
+        autopilot=f"{EXP1_RES}/autopilot_{{fold}}.json",
         code=EXP1_CODE,
     output:
-        sims=f"{EXP1_RES}/sim_{{fold}}_{{batch}}.csv",
+        sims=f"{EXP1_RES}/sim_{{mode}}_{{fold}}_{{batch}}.csv",
     params:
         exp1=config["exp1"],
         phases=config["data"]["phases"],
     log:
-        f"{LOGS}/exp1/exp1_simulate_{{fold}}_{{batch}}.log",
+        f"{LOGS}/exp1/exp1_simulate_{{mode}}_{{fold}}_{{batch}}.log",
     benchmark:
-        f"{LOGS}/benchmarks/exp1_simulate/{{fold}}_{{batch}}.tsv"
+        f"{LOGS}/benchmarks/exp1_simulate/{{mode}}_{{fold}}_{{batch}}.tsv"
     conda:
         ENV
     script:
@@ -80,14 +87,22 @@ rule exp1_aggregate:
         summary=rules.prepare_flights.output.summary,
         folds=rules.exp1_folds.output.folds,
         floor=rules.empirical_floor.output.json,
+        paper_values="workflow/resources/paper_values.yaml",
         code=EXP1_CODE,
         fits=expand(f"{EXP1_RES}/fit_{{fold}}.csv", fold=EXP1_FOLDS),
         sims=expand(
-            f"{EXP1_RES}/sim_{{fold}}_{{batch}}.csv", fold=EXP1_FOLDS, batch=EXP1_BATCHES
+            f"{EXP1_RES}/sim_{{mode}}_{{fold}}_{{batch}}.csv",
+            mode=EXP1_MODES,
+            fold=EXP1_FOLDS,
+            batch=EXP1_BATCHES,
         ),
     output:
         validation=f"{EXP1}/validation_by_flight.csv",
+        validation_planning=f"{EXP1}/validation_planning.csv",
         table2=f"{EXP1}/table2.csv",
+        table2_planning=f"{EXP1}/table2_planning.csv",
+        baselines=f"{EXP1}/baselines.csv",
+        cruise_shape=f"{EXP1}/cruise_shape.csv",
         fit_parameters=f"{EXP1}/fit_parameters.csv",
         peer_models=f"{EXP1}/peer_models.csv",
         peer_parameters=f"{EXP1}/peer_parameters.csv",
@@ -103,9 +118,32 @@ rule exp1_aggregate:
         "../scripts/exp1_aggregate.py"
 
 
+rule exp1_sensitivity:
+    input:
+        summary=rules.prepare_flights.output.summary,
+        samples=rules.prepare_flights.output.samples,
+        folds=rules.exp1_folds.output.folds,
+        code=EXP1_CODE,
+    output:
+        variants=f"{EXP1}/physics_variants.csv",
+        sensitivity=f"{EXP1}/sensitivity.csv",
+    params:
+        exp1=config["exp1"],
+        phases=config["data"]["phases"],
+    log:
+        f"{LOGS}/exp1/exp1_sensitivity.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp1_sensitivity.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp1_sensitivity.py"
+
+
 rule exp1_figures:
     input:
         validation=rules.exp1_aggregate.output.validation,
+        cruise_shape=rules.exp1_aggregate.output.cruise_shape,
     output:
         fig1_png=f"{EXP1}/figures/figure1.png",
         fig1_svg=f"{EXP1}/figures/figure1.svg",
@@ -113,6 +151,8 @@ rule exp1_figures:
         parity_svg=f"{EXP1}/figures/parity.svg",
         residuals_png=f"{EXP1}/figures/residuals_vs_wind.png",
         residuals_svg=f"{EXP1}/figures/residuals_vs_wind.svg",
+        shape_png=f"{EXP1}/figures/power_shape.png",
+        shape_svg=f"{EXP1}/figures/power_shape.svg",
     params:
         dpi=config["exp1"]["figures"]["dpi"],
         tost_margin_pct=config["exp1"]["stats"]["tost_margin_pct"],
@@ -130,7 +170,7 @@ rule exp1_calibrated_platform:
     input:
         fit_parameters=rules.exp1_aggregate.output.fit_parameters,
     output:
-        platform=f"{EXP1}/{config['exp1']['platform']}_calibrated.yaml",
+        platform=f"{EXP1}/{config['exp1']['planner_platform']}_calibrated.yaml",
     params:
         exp1=config["exp1"],
     log:
@@ -146,5 +186,6 @@ rule exp1_calibrated_platform:
 rule exp1:
     input:
         rules.exp1_aggregate.output,
+        rules.exp1_sensitivity.output,
         rules.exp1_figures.output,
         rules.exp1_calibrated_platform.output,

@@ -291,12 +291,13 @@ properties:
     additionalProperties: false
     required:
     - platform
+    - planner_platform
     - flights
     - folds
     - batches_per_fold
+    - modes
     - seed
     - replay
-    - max_hover_thrust_share
     - fit
     - stats
     - figures
@@ -304,8 +305,11 @@ properties:
       platform:
         type: string
         minLength: 1
-        description: 'Platform file of the validation vehicle (its paper: block feeds the paper-model
-          column).'
+        description: 'Platform file of the vehicle that flew the flights (its paper: block feeds the paper-model column).'
+      planner_platform:
+        type: string
+        minLength: 1
+        description: Stock platform the planner's calibration file is written for (same rotors as platform).
       flights:
         oneOf:
         - type: 'null'
@@ -335,7 +339,14 @@ properties:
       batches_per_fold:
         type: integer
         minimum: 1
-        description: Snakemake jobs per fold for the replays.
+        description: Snakemake jobs per fold and mode for the closed-loop flights.
+      modes:
+        type: array
+        items:
+          enum: [replay, plan, plan_calm]
+        minItems: 1
+        uniqueItems: true
+        description: 'Validation modes: replay (logged timing and wind), plan (route, programmed speed and altitude, payload, learned autopilot timing, mean wind), plan_calm (plan without wind).'
       seed:
         type: integer
         minimum: 0
@@ -348,9 +359,9 @@ properties:
         - horizontal_accel_ms2
         - vertical_accel_ms2
         - idle_after_s
-        - temperature_c
         - relative_humidity_pct
         - min_altitude_m
+        - climate
         properties:
           tolerance_m:
             type: number
@@ -368,18 +379,6 @@ properties:
             type: number
             minimum: 0
             description: Motors-off tail of the simulated log (s; not counted).
-          temperature_c:
-            type: number
-            minimum: -60
-            maximum: 60
-            description: Temperature for months missing from monthly_temperature_c (C; not logged).
-          monthly_temperature_c:
-            type: object
-            additionalProperties:
-              type: number
-              minimum: -60
-              maximum: 60
-            description: Climatological daytime temperature per month of the flight date (C).
           relative_humidity_pct:
             type: number
             minimum: 0
@@ -389,84 +388,142 @@ properties:
             type: number
             exclusiveMinimum: 0
             description: Lowest waypoint height (m).
-        description: How a logged flight becomes a replay mission (sim.experiments.exp1.replay).
-      max_hover_thrust_share:
-        type: number
-        exclusiveMinimum: 0
-        maximum: 1
-        description: Hover-thrust feasibility limit of the calibrated replays.
+          climate:
+            type: object
+            additionalProperties: false
+            required: [model, constant_c]
+            properties:
+              model:
+                enum: [constant, diurnal]
+                description: 'constant: constant_c for every flight; diurnal: the month''s mean daily minimum and maximum joined by half cosines over the day.'
+              constant_c:
+                type: number
+                minimum: -60
+                maximum: 60
+                description: Temperature of the constant model, and of months without normals (C).
+              monthly_max_c:
+                type: object
+                additionalProperties: {type: number, minimum: -60, maximum: 60}
+                description: Mean daily maximum temperature per month (C).
+              monthly_min_c:
+                type: object
+                additionalProperties: {type: number, minimum: -60, maximum: 60}
+                description: Mean daily minimum temperature per month (C).
+              min_hour:
+                type: number
+                minimum: 0
+                maximum: 24
+                description: Local hour of the daily minimum.
+              max_hour:
+                type: number
+                minimum: 0
+                maximum: 24
+                description: Local hour of the daily maximum.
+            description: Temperature model of the flights (sim.experiments.exp1.climate; not logged).
+        description: How a logged flight becomes a replay or plan mission (sim.experiments.exp1.replay).
       fit:
         type: object
         additionalProperties: false
-        required:
-        - grid_s
-        - bounds
-        - x0
+        required: [grid_s, physics, variants, figure_of_merit, bounds, x0, priors, tilt_scale, steady]
         properties:
           grid_s:
             type: number
             exclusiveMinimum: 0
             description: Measured states resampled every grid_s seconds.
+          physics:
+            enum: [wake, advance_ratio, none]
+            description: Primary physics variant (sim.experiments.exp1.calibration.PHYSICS_VARIANTS).
+          variants:
+            type: array
+            items: {enum: [wake, advance_ratio, none]}
+            minItems: 1
+            uniqueItems: true
+            description: Physics variants fitted for the model-form spread.
+          figure_of_merit:
+            type: array
+            items:
+              type: number
+            minItems: 2
+            maxItems: 2
+            description: Hover figure-of-merit range [low, high]; bounds the rotor factor.
           bounds:
             type: object
             additionalProperties: false
-            required:
-            - extra_mass_kg
-            - rotor_factor
-            - cda_factor
-            - payload_cda_m2_per_kg
+            required: [rotor_drag_coefficient, drag_area_m2, package_drag_area_m2, avionics_power_w, wake_interference, induced_mu_slope]
             properties:
-              extra_mass_kg:
+              rotor_drag_coefficient:
                 type: array
                 items:
                   type: number
                 minItems: 2
                 maxItems: 2
-                description: Bounds of the extra mass (kg).
-              rotor_factor:
+                description: Bounds of c in the rotor drag H = c T mu.
+              drag_area_m2:
                 type: array
                 items:
                   type: number
                 minItems: 2
                 maxItems: 2
-                description: Bounds of the factor on kappa and blade Cd0.
-              cda_factor:
+                description: Bounds of the body drag area C_d A (m^2).
+              package_drag_area_m2:
                 type: array
                 items:
                   type: number
                 minItems: 2
                 maxItems: 2
-                description: Bounds of the factor on the body drag area.
-              payload_cda_m2_per_kg:
+                description: Bounds of the parcel's drag area (m^2).
+              avionics_power_w:
                 type: array
                 items:
                   type: number
                 minItems: 2
                 maxItems: 2
-                description: Bounds of the package drag area per kg of payload (m^2/kg).
+                description: Bounds of the constant electrical load (W).
+              wake_interference:
+                type: array
+                items:
+                  type: number
+                minItems: 2
+                maxItems: 2
+                description: Bounds of the wake-interference strength (variant wake).
+              induced_mu_slope:
+                type: array
+                items:
+                  type: number
+                minItems: 2
+                maxItems: 2
+                description: Bounds of the advance-ratio slope of kappa (variant advance_ratio).
             description: Bounds [low, high] of the fitted parameters.
           x0:
             type: object
+            additionalProperties: {type: number}
+            description: Start values of the fitted parameters (by name; the rotor factor starts mid-range).
+          priors:
+            type: object
+            additionalProperties:
+              type: array
+              items: {type: number}
+              minItems: 2
+              maxItems: 2
+            description: Gaussian priors [mean, sd] by parameter name.
+          tilt_scale:
+            type: number
+            exclusiveMinimum: 0
+            description: Unit of the tilt residuals (tangent of the tilt).
+          steady:
+            type: object
             additionalProperties: false
-            required:
-            - extra_mass_kg
-            - rotor_factor
-            - cda_factor
-            - payload_cda_m2_per_kg
+            required: [accel_ms2, vz_ms]
             properties:
-              extra_mass_kg:
+              accel_ms2:
                 type: number
-                description: Start value of the extra mass (kg).
-              rotor_factor:
+                exclusiveMinimum: 0
+                description: Steady cruise samples have a horizontal acceleration below this (m/s^2).
+              vz_ms:
                 type: number
-                description: Start value of the rotor factor.
-              cda_factor:
-                type: number
-                description: Start value of the drag-area factor.
-              payload_cda_m2_per_kg:
-                type: number
-                description: Start value of the package drag area per kg (m^2/kg).
-            description: Start values of the fitted parameters.
+                exclusiveMinimum: 0
+                description: Steady cruise samples have a climb rate below this in magnitude (m/s).
+            description: Which cruise samples are steady (their tilt is compared).
         description: Calibration fit on the training folds (sim.experiments.exp1.calibration).
       stats:
         type: object

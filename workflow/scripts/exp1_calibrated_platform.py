@@ -10,7 +10,8 @@ import sys
 import pandas as pd
 import yaml
 
-from sim.experiments.exp1.calibration import Calibration, calibration_overrides
+from sim.experiments.exp1.calibration import calibration_overrides
+from sim.experiments.exp1.io import calibration_from_row
 from sim.io import atomic_path, log_to_file
 from sim.vehicle.spec import load_platform
 
@@ -20,12 +21,11 @@ def main(smk) -> None:
     log_to_file(smk.log[0])
     cfg = smk.params.exp1
     fits = pd.read_csv(smk.input.fit_parameters, dtype={"fold": str}).set_index("fold")
-    mean = fits.loc["mean"]
-    cal = Calibration(**{k: float(mean[k]) for k in Calibration.__dataclass_fields__})
+    cal = calibration_from_row(fits.loc["mean"])
     n_folds = int(((fits.index != "mean") & (fits.index != "sd")).sum())
     source = f"Experiment 1 calibration, mean of {n_folds} training-fold fits (fit_parameters.csv)"
     doc = calibration_overrides(
-        load_platform(cfg["platform"]), cal, source, float(cfg["max_hover_thrust_share"])
+        load_platform(cfg["planner_platform"]), cal, source, load_platform(cfg["platform"])
     )
     with atomic_path(smk.output.platform) as tmp, open(tmp, "w", encoding="utf-8") as fh:
         yaml.safe_dump(doc, fh, sort_keys=False, width=100)

@@ -9,12 +9,13 @@ from sim.data.prepare import load_summary
 from sim.experiments.exp1.experiment import fit_fold
 from sim.experiments.exp1.io import read_samples, write_csv_atomic
 from sim.experiments.exp1.replay import ReplayParams
-from sim.io import log_to_file
+from sim.io import log_to_file, write_json_atomic
 from sim.vehicle.spec import load_platform
 
 
 def main(smk) -> None:
-    """Write fit_<fold>.csv: one row of fitted parameters and fit diagnostics."""
+    """Write fit_<fold>.csv (one row: parameters, uncertainties, diagnostics) and
+    autopilot_<fold>.json (the autopilot timing learned on the same training flights)."""
     log_to_file(smk.log[0])
     cfg = smk.params.exp1
     fold = int(smk.wildcards.fold)
@@ -27,6 +28,7 @@ def main(smk) -> None:
         ReplayParams.from_config(cfg["replay"], smk.params.phases), cfg["fit"],
     )  # fmt: skip
     write_csv_atomic(pd.DataFrame([fit.to_row()]), smk.output.fit)
+    write_json_atomic(smk.output.autopilot, fit.autopilot.as_dict())
     logging.info("fold %d: %s", fold, fit.to_row())
 
 

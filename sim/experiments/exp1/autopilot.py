@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -48,15 +49,33 @@ class AutopilotProfile:
         ys = np.array([h for _, h in self.hover_start_s_by_speed])
         return float(np.interp(speed_ms, xs, ys))
 
-    def as_dict(self) -> dict[str, float]:
-        d = asdict(self)
-        d["hover_start_s_by_speed"] = ";".join(
-            f"{s:g}:{h:.3f}" for s, h in self.hover_start_s_by_speed
-        )
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (``hover_start_s_by_speed`` as ``{speed: seconds}``)."""
+        d: dict[str, Any] = asdict(self)
+        d["hover_start_s_by_speed"] = {f"{s:g}": h for s, h in self.hover_start_s_by_speed}
         return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> AutopilotProfile:
+        """Inverse of :meth:`as_dict`; a missing or unknown key raises ``ValueError``."""
+        if set(d) != set(cls.__dataclass_fields__):
+            raise ValueError(
+                f"autopilot profile: expected keys {sorted(cls.__dataclass_fields__)}, got "
+                f"{sorted(d)}"
+            )
+        kw = dict(d)
+        kw["hover_start_s_by_speed"] = tuple(
+            sorted((float(k), float(v)) for k, v in d["hover_start_s_by_speed"].items())
+        )
+        kw["n_flights"] = int(d["n_flights"])
+        return cls(**kw)
 
 
 def _line(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """(intercept, slope) of y on x; with a single distinct x the line goes through the origin
+    (one altitude cannot separate the overhead from the climb speed)."""
+    if np.unique(x).size < 2:
+        return 0.0, float(np.median(y) / np.median(x))
     slope, icpt = np.polyfit(x, y, 1)
     return float(icpt), float(slope)
 

@@ -28,6 +28,7 @@ from sim.analysis import stats
 from sim.analysis.cv import grouped_kfold
 from sim.data.phases import PhaseParams, segment
 from sim.data.prepare import phase_totals
+from sim.experiments.exp1.autopilot import AutopilotProfile, fit_autopilot
 from sim.experiments.exp1.calibration import (
     Calibration,
     FitResult,
@@ -35,18 +36,18 @@ from sim.experiments.exp1.calibration import (
     fit_calibration,
     fit_ground_powers,
 )
-from sim.experiments.exp1.replay import FlightReplay, ReplayParams, build_replay
+from sim.experiments.exp1.replay import FlightReplay, ReplayParams, build_plan, build_replay
 from sim.experiments.exp1.states import measured_states
 from sim.flight.runner import simulate
-from sim.models.paper import paper_energy_wh, paper_params
+from sim.models.paper import paper_energy_wh
 from sim.models.peers import Vehicle, cross_validate, make_peer_models
 from sim.physics.constants import J_PER_WH
 from sim.vehicle.spec import PaperParams, PlatformSpec
 
 __all__ = [
+    "MODES",
     "PHASES_COMPARED",
     "FoldFit",
-    "aggregate",
     "assign_folds",
     "batch_flights",
     "build_replays",
@@ -108,20 +109,39 @@ def assign_folds(selected: pd.DataFrame, k: int, seed: int) -> pd.DataFrame:
     )
 
 
+MODES: tuple[str, ...] = ("replay", "plan", "plan_calm")
+
+
 def build_replays(
     samples: pd.DataFrame,
     summary: pd.DataFrame,
     flights: Sequence[int],
     params: ReplayParams,
     base_seed: int = 0,
+    mode: str = "replay",
+    autopilot: AutopilotProfile | None = None,
 ) -> dict[int, tuple[FlightReplay, pd.DataFrame]]:
-    """``{flight: (replay, samples_of_that_flight)}`` for the given flights."""
+    """``{flight: (replay or plan, samples_of_that_flight)}`` for the given flights.
+
+    ``mode``: ``replay`` (logged timing and mean wind), ``plan`` (the autopilot's timing, the
+    programmed altitude, the mean wind) or ``plan_calm`` (``plan`` without wind); the plans need
+    the ``autopilot`` learned on the training flights.
+    """
+    if mode not in MODES:
+        raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+    if mode != "replay" and autopilot is None:
+        raise ValueError(f"mode {mode!r} needs the autopilot profile of the training flights")
     by_id = summary.set_index("flight", drop=False)
     out = {}
     sub = samples[samples["flight"].isin(list(flights))]
     for f, g in sub.groupby("flight", sort=True):
         g = g.sort_values("t_s")
-        out[int(f)] = (build_replay(g, by_id.loc[f], params, base_seed), g)
+        row = by_id.loc[f]
+        if mode == "replay":
+            out[int(f)] = (build_replay(g, row, params, base_seed), g)
+        else:
+            plan = build_plan(g, row, autopilot, params, base_seed, with_wind=mode == "plan")
+            out[int(f)] = (plan, g)
     missing = sorted(set(int(f) for f in flights) - set(out))
     if missing:
         raise ValueError(f"no samples for flight(s) {missing}")
@@ -135,6 +155,7 @@ class FoldFit:
     fold: int
     fit: FitResult
     train_flights: tuple[int, ...]
+    autopilot: AutopilotProfile | None = None
 
     @property
     def calibration(self) -> Calibration:
@@ -192,10 +213,13 @@ def fit_fold(
     if fold not in set(folds["fold"]):
         raise ValueError(f"fold {fold} not in the fold table")
     train = sorted(folds.loc[folds["fold"] != fold, "flight"].astype(int))
-    st = training_states(build_replays(samples, summary, train, replay_params), fit_cfg)
-    ground = fit_ground_powers(summary[summary["flight"].isin(train)])
+    replays = build_replays(samples, summary, train, replay_params)
+    st = training_states(replays, fit_cfg)
+    rows = summary[summary["flight"].isin(train)]
+    ground = fit_ground_powers(rows)
     fit = fit_calibration(spec, st, fit_cfg, str(fit_cfg.get("physics", "wake")), ground)
-    return FoldFit(fold, fit, tuple(train))
+    corners = pd.Series([rep.timing["corner_hold_s"] for rep, _ in replays.values()])
+    return FoldFit(fold, fit, tuple(train), fit_autopilot(rows, corners))
 
 
 def _sim_phases(log: pd.DataFrame, speed_ms: float, phase_params: PhaseParams) -> dict:
@@ -377,48 +401,9 @@ def fit_summary(fits: pd.DataFrame) -> pd.DataFrame:
     ]
     mean = {"fold": "mean", **fits[num].mean().to_dict()}
     sd = {"fold": "sd", **fits[num].std(ddof=1).to_dict()}
+    if "physics" in fits.columns:  # the variant is the same in every fold
+        variants = sorted(set(fits["physics"].astype(str)))
+        if len(variants) != 1:
+            raise ValueError(f"fit_summary: folds were fitted with different physics {variants}")
+        mean["physics"] = sd["physics"] = variants[0]
     return pd.concat([fits, pd.DataFrame([mean, sd])], ignore_index=True)
-
-
-def aggregate(
-    summary: pd.DataFrame,
-    folds: pd.DataFrame,
-    sims: pd.DataFrame,
-    fits: pd.DataFrame,
-    floor: Mapping[str, Any],
-    cfg: Mapping[str, Any],
-    vehicle: Vehicle,
-) -> dict[str, pd.DataFrame]:
-    """All result tables of Experiment 1 from the per-batch simulations and per-fold fits.
-
-    Raises ``ValueError`` if a flight of the fold table has no simulation row.
-    """
-    missing = sorted(set(folds["flight"]) - set(sims["flight"]))
-    if missing:
-        raise ValueError(f"no simulation for flight(s) {missing}")
-    v = validation_table(summary, folds, sims)
-    st = cfg["stats"]
-    ok = v[np.isfinite(v["energy_sim_wh"])]
-    t2 = stats.table2(
-        ok, margin=float(st["tost_margin_pct"]), margin_unit="pct",
-        n_boot=int(st["n_boot"]), seed=int(st["seed"]),
-    )  # fmt: skip
-    t2.insert(2, "n_failed", [int((~np.isfinite(v.loc[v["payload_g"] == p, "energy_sim_wh"])).sum())
-                              for p in t2["payload_g"]])  # fmt: skip
-    t2["tost_margin_pct"] = float(st["tost_margin_pct"])
-    allrow = stats.table2(
-        ok.assign(payload_g="all"), margin=float(st["tost_margin_pct"]), margin_unit="pct",
-        n_boot=int(st["n_boot"]), seed=int(st["seed"]),
-    )  # fmt: skip
-    allrow.insert(2, "n_failed", int((~np.isfinite(v["energy_sim_wh"])).sum()))
-    allrow["tost_margin_pct"] = float(st["tost_margin_pct"])
-    t2 = pd.concat([t2.astype({"payload_g": str}), allrow], ignore_index=True)
-    paper = paper_params(cfg["platform"])  # the paper: block of the platform file
-    peers, peer_params = peer_comparison(summary, folds, v, paper, vehicle, floor)
-    return {
-        "validation": v,
-        "table2": t2,
-        "fit_parameters": fit_summary(fits),
-        "peer_models": peers,
-        "peer_parameters": peer_params,
-    }

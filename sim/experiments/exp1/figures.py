@@ -11,7 +11,7 @@ import pandas as pd
 
 from sim.plot_style import OKABE_ITO, STYLE, save_figure
 
-__all__ = ["figure1", "parity_plot", "residuals_plot"]
+__all__ = ["figure1", "parity_plot", "residuals_plot", "shape_figure"]
 
 
 def _payload_colour(payloads: list[int]) -> dict[int, str]:
@@ -118,3 +118,41 @@ def residuals_plot(v: pd.DataFrame, stem: str | os.PathLike[str], dpi: int) -> l
         fig.legend(handles, labels, loc="upper center", ncol=len(labels), frameon=False,
                    bbox_to_anchor=(0.5, 1.08))  # fmt: skip
         return save_figure(fig, stem, dpi)  # inside the style: svg.hashsalt fixes the ids
+
+
+def shape_figure(
+    shape: pd.DataFrame, stem: str | os.PathLike[str], dpi: int, mode: str = "replay"
+) -> list[Path]:
+    """Real vs held-out model power in cruise (per programmed speed) and hover, per payload.
+
+    Points: medians over the flights of a bin; bars: interquartile range; the model's bins are
+    offset to the right. Hover is drawn at speed 0. From ``cruise_shape.csv`` (one mode).
+    """
+    s = shape[shape["mode"] == mode]
+    payloads = sorted(s["payload_g"].astype(int).unique())
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(
+            1, len(payloads), figsize=(2.6 * len(payloads) + 0.6, 2.9), sharey=True, squeeze=False
+        )
+        for ax, pl in zip(axes[0], payloads, strict=True):
+            g = s[s["payload_g"] == pl].copy()
+            g["x"] = g["speed_ms"].fillna(0.0)
+            for who, dx, colour, marker in (
+                ("real", -0.18, "#333333", "o"),
+                ("model", 0.18, OKABE_ITO[0], "s"),
+            ):
+                med = g[f"{who}_median_w"].to_numpy(float)
+                lo = med - g[f"{who}_q25_w"].to_numpy(float)
+                hi = g[f"{who}_q75_w"].to_numpy(float) - med
+                ax.errorbar(
+                    g["x"] + dx, med, yerr=[lo, hi], fmt=marker, c=colour, ms=3.5, capsize=2,
+                    label="real flights" if who == "real" else "model (held out)",
+                )  # fmt: skip
+            ax.set_xticks(g["x"].to_numpy(float))
+            ax.set_xticklabels(["hover" if x == 0 else f"{x:g}" for x in g["x"]])
+            ax.set_title(f"payload {pl} g")
+            ax.set_xlabel("programmed cruise speed (m/s)")
+        axes[0][0].set_ylabel("phase power (W): median, IQR")
+        axes[0][-1].legend(loc="upper left", frameon=False)
+        fig.suptitle(f"Cruise and hover power: real vs model ({mode})", y=1.02)
+        return save_figure(fig, stem, dpi)

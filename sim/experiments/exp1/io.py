@@ -2,20 +2,37 @@
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Sequence
 
 import pandas as pd
 
 from sim import io
+from sim.experiments.exp1.autopilot import AutopilotProfile
 from sim.experiments.exp1.calibration import Calibration
 
-__all__ = ["calibration_from_csv", "calibration_from_row", "read_samples", "write_csv_atomic"]
+__all__ = [
+    "calibration_from_csv",
+    "calibration_from_row",
+    "read_autopilot",
+    "read_samples",
+    "write_csv_atomic",
+]
 
 
 def write_csv_atomic(frame: pd.DataFrame, target: str | os.PathLike[str]) -> None:
     """:func:`sim.io.write_csv_atomic` with Experiment 1's float format."""
     io.write_csv_atomic(frame, target, io.EXP1_FLOAT_FORMAT)
+
+
+def read_autopilot(path: str | os.PathLike[str]) -> AutopilotProfile:
+    """The :class:`AutopilotProfile` written by ``exp1_fit`` (``autopilot_<fold>.json``)."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return AutopilotProfile.from_dict(json.load(fh))
+    except (OSError, json.JSONDecodeError, ValueError, TypeError, KeyError) as exc:
+        raise ValueError(f"{path}: not a valid autopilot profile: {exc}") from exc
 
 
 def read_samples(path: str | os.PathLike[str], flights: Sequence[int]) -> pd.DataFrame:
