@@ -146,6 +146,11 @@ exp1:
       avionics_power_w: [20.0, 5.0]        # component estimate (m100_rodrigues.yaml), mean and sd
     tilt_scale: 0.01               # tilt residual unit (tan of the tilt; ~0.6 deg)
     steady: {accel_ms2: 0.3, vz_ms: 0.5}  # steady cruise samples: |a_h| and |v_z| below these
+  # DJI's published M100 flight times against the learned efficiencies (stock masses and packs,
+  # hover at sea level, 25 C; sim.experiments.exp1.manufacturer): time to cut-off and to this
+  # reserve; a second prediction with this avionics load (the calibration's prior mean, without
+  # the instrumented vehicle's logging kit) beside the calibrated one.
+  manufacturer: {reserve: 0.1, avionics_w: 20.0}
   stats:
     tost_margin_pct: 5.0           # equivalence margin: +-5 % of the mean real energy
     n_boot: 2000

@@ -140,3 +140,25 @@ def test_autopilot_with_one_altitude_goes_through_the_origin() -> None:
     ap = fit_autopilot(s)
     assert ap.climb_offset_s == 0.0 and ap.climb_speed_ms == pytest.approx(2.5)
     assert ap.descent_speed_ms == pytest.approx(2.0)
+
+
+def test_manufacturer_table_masses_and_energy_bound() -> None:
+    from sim.experiments.exp1.calibration import Calibration
+    from sim.experiments.exp1.manufacturer import DJI_FLIGHT_TIMES, manufacturer_table
+    from sim.vehicle.spec import load_platform
+
+    cal = Calibration(rotor_factor=1.06, rotor_drag_coefficient=0.9, drag_area_m2=0.05,
+                      avionics_power_w=30.0, interference=0.5)  # fmt: skip
+    t = manufacturer_table(cal, avionics_alternatives_w=[20.0])
+    assert len(t) == 2 * len(DJI_FLIGHT_TIMES)
+    assert set(t["avionics_w"]) == {30.0, 20.0}
+    for _, r in t.iterrows():
+        e = load_platform(r["platform"]).battery.rated_energy_wh
+        # a pack cannot deliver more than it stores: time <= rated energy / power
+        assert r["cutoff_min"] <= e / r["hover_power_w"] * 60.0
+        assert r["cutoff_min"] > 0.8 * e / r["hover_power_w"] * 60.0  # and most of it
+        assert math.isnan(r["reserve_min"]) or r["reserve_min"] < r["cutoff_min"]
+    # heavier -> more power -> shorter
+    tb48 = t[(t["battery"] == "TB48D") & (t["avionics_w"] == 30.0)].sort_values("payload_g")
+    assert tb48["hover_power_w"].is_monotonic_increasing
+    assert tb48["cutoff_min"].is_monotonic_decreasing

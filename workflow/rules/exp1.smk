@@ -140,6 +140,24 @@ rule exp1_sensitivity:
         "../scripts/exp1_sensitivity.py"
 
 
+rule exp1_manufacturer:
+    input:
+        fit_parameters=rules.exp1_aggregate.output.fit_parameters,
+        code=EXP1_CODE,
+    output:
+        table=f"{EXP1}/manufacturer_check.csv",
+    params:
+        manufacturer=config["exp1"]["manufacturer"],
+    log:
+        f"{LOGS}/exp1/exp1_manufacturer.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp1_manufacturer.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp1_manufacturer.py"
+
+
 rule exp1_figures:
     input:
         validation=rules.exp1_aggregate.output.validation,
@@ -187,5 +205,6 @@ rule exp1:
     input:
         rules.exp1_aggregate.output,
         rules.exp1_sensitivity.output,
+        rules.exp1_manufacturer.output,
         rules.exp1_figures.output,
         rules.exp1_calibrated_platform.output,

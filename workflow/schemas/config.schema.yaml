@@ -299,9 +299,25 @@ properties:
     - seed
     - replay
     - fit
+    - manufacturer
     - stats
     - figures
     properties:
+      manufacturer:
+        type: object
+        additionalProperties: false
+        required: [reserve, avionics_w]
+        properties:
+          reserve:
+            type: number
+            minimum: 0
+            maximum: 0.5
+            description: State of charge left at landing for the reserve flight time.
+          avionics_w:
+            type: number
+            minimum: 0
+            description: Alternative avionics load (W) of the second prediction.
+        description: DJI flight-time check of the learned efficiencies (sim.experiments.exp1.manufacturer).
       platform:
         type: string
         minLength: 1

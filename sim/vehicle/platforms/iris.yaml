@@ -49,7 +49,7 @@ battery:
   r0_ohm: {value: 0.021, source: "engineering estimate: ~ 7 mOhm per 5 Ah cell incl. wiring, 3 in series"}
   r1_ohm: {value: 0.012, source: "engineering estimate: polarisation resistance ~ 0.6 R0"}
   c1_farad: {value: 2500.0, source: "engineering estimate: RC time constant R1 C1 = 30 s"}
-  cutoff_v_per_cell: {value: 3.3, source: "engineering estimate: loaded LiPo cut-off 3.3 V/cell (PX4 BAT_V_EMPTY-class value)"}
+  cutoff_v_per_cell: {value: 3.2, source: "engineering estimate: loaded LiPo cut-off 3.3 V/cell (PX4 BAT_V_EMPTY-class value), lowered by 0.1 V because the rated-energy OCV table lies ~0.1 V below the Chen shape at low charge"}
   ocv_soc:
     value: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]
     source: "grid for the OCV table (every 5 % state of charge)"

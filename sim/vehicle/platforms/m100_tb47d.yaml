@@ -10,6 +10,7 @@ mass_kg: {value: 2.355, source: "DJI Mobile SDK documentation, Payload & Flight 
 battery:
   capacity_ah: {value: 4.5, source: "DJI TB47D: 4500 mAh (Rodrigues et al. data set README: standard battery 4500 mAh)"}
   mass_kg: {value: 0.6, source: "DJI Payload & Flight Time table: TB47D 600 g (included in mass_kg)"}
+  cutoff_v_per_cell: {value: 3.2, source: "engineering estimate: loaded LiPo cut-off 3.3 V/cell (a 4.2 V/cell pack), lowered by 0.1 V because the rated-energy OCV table lies ~0.1 V below the Chen shape at low charge"}
   rated_energy_wh: {value: 99.9, source: "DJI TB47D: 4500 mAh at 22.2 V nominal = 99.9 Wh (DJI SDK documentation: 99 Wh)"}
   r0_ohm: {value: 0.0532, source: "engineering estimate: TB48D value 0.042 ohm x 5.7/4.5 (same cells, smaller capacity)"}
   r1_ohm: {value: 0.0317, source: "engineering estimate: ~ 0.6 R0"}

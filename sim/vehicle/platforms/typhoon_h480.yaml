@@ -50,7 +50,7 @@ battery:
   r0_ohm: {value: 0.028, source: "engineering estimate: ~ 7 mOhm per cell incl. wiring, 4 in series"}
   r1_ohm: {value: 0.017, source: "engineering estimate: ~ 0.6 R0"}
   c1_farad: {value: 1800.0, source: "engineering estimate: RC time constant ~ 30 s"}
-  cutoff_v_per_cell: {value: 3.3, source: "engineering estimate: loaded LiPo cut-off 3.3 V/cell"}
+  cutoff_v_per_cell: {value: 3.2, source: "engineering estimate: loaded LiPo cut-off 3.3 V/cell, lowered by 0.1 V because the rated-energy OCV table lies ~0.1 V below the Chen shape at low charge"}
   ocv_soc:
     value: [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]
     source: "grid for the OCV table (every 5 % state of charge)"
