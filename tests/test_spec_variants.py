@@ -21,7 +21,7 @@ def test_shipped_variants_inherit_and_override() -> None:
     )
     assert rod.mass_kg == 3.71 and rod.rotor == base.rotor and rod.battery == base.battery
     assert tb47.mass_kg == 2.355 and tb47.battery.capacity_ah == 4.5
-    assert tb47.battery.cutoff_v_per_cell == base.battery.cutoff_v_per_cell  # nested merge
+    assert tb47.battery.reference_temperature_c == base.battery.reference_temperature_c  # merged
     assert tb47.battery.ocv_v_per_cell[-1] == 4.2 and base.battery.ocv_v_per_cell[-1] == 4.35
     assert dual.battery.capacity_ah == 11.4 and dual.battery.r0_ohm == base.battery.r0_ohm / 2
     # every pack stores its rated energy
