@@ -130,7 +130,9 @@ exp1:
       max_hour: 15.0
   fit:
     grid_s: 2.0                    # measured states resampled every 2 s (energy-preserving means)
-    physics: wake                  # primary physics variant (wake | advance_ratio | none)
+    # primary physics variant (wake | advance_ratio | none): advance_ratio has the lowest held-out
+    # state-replay MAPE and no parameter at a bound (results/exp1/physics_variants.csv)
+    physics: advance_ratio
     # The alternatives fitted for the model-form spread of Experiments 2-3.
     variants: [wake, advance_ratio, none]
     figure_of_merit: [0.45, 0.80]  # hover FM range of small rotors (SOURCES.md): bounds the rotor factor
@@ -181,6 +183,16 @@ exp2:
     - {platform: typhoon_h480, payloads_kg: [0.5, 1.0, 2.0]}
     - {platform: octocopter, payloads_kg: [0.5, 1.0, 2.0, 5.0]}
   speeds: {min_ms: 2.0, max_ms: 16.0, step_ms: 1.0}
+  # Parameter sets flown by Experiments 2 and 3 (sim.experiments.exp23.points.PARAMETER_SETS):
+  # paper = the platform files (Choi 2026's parameters); realistic = Experiment 1's M100
+  # efficiencies transferred to each platform (rule transfer_platforms).
+  parameter_sets: [paper, realistic]
+  # How the M100's blade profile drag transfers to other rotors: Cd0 ~ Re^-n (0.2: turbulent
+  # skin friction; sim.experiments.exp23.transfer).
+  transfer: {reynolds_exponent: 0.2}
+  # Closed-loop speeds above the grid (rule exp2_beyond), up to this fraction of each platform's
+  # maximum level airspeed and at most max_ms, so that every optimum we report is interior.
+  speeds_beyond: {step_ms: 2.0, fraction_of_max: 0.9, max_ms: 40.0}
   # Every point is flown once with the pack's capacity x this (the paper ignores capacity);
   # feasibility with the real pack is decided by replaying it on the flown power
   # (sim/experiments/exp23/run.py).

@@ -41,6 +41,7 @@ __all__ = [
     "PlatformError",
     "PlatformSpec",
     "RotorAeroSpec",
+    "add_platform_dir",
     "available_platforms",
     "load_platform",
 ]
@@ -307,6 +308,18 @@ _MAX_EXTENDS_DEPTH = 8
 _CACHE: dict[tuple[str, int, int], tuple[PlatformSpec, tuple]] = {}
 
 
+#: Further folders searched for platform names after PLATFORM_DIR (e.g. the pipeline's generated
+#: realistic parameter sets, RESOURCES/platforms); see :func:`add_platform_dir`.
+EXTRA_PLATFORM_DIRS: list[pathlib.Path] = []
+
+
+def add_platform_dir(path: str | pathlib.Path) -> None:
+    """Search ``path`` for platform names too (after the shipped platforms)."""
+    p = pathlib.Path(path)
+    if p not in EXTRA_PLATFORM_DIRS:
+        EXTRA_PLATFORM_DIRS.append(p)
+
+
 def _resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
     p = pathlib.Path(name_or_path)
     if p.suffix in (".yaml", ".yml") or p.parent != pathlib.Path("."):
@@ -314,6 +327,9 @@ def _resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
             raise PlatformError(f"platform file {p} does not exist")
         return p
     cand = PLATFORM_DIR / f"{p.name}.yaml"
+    for d in EXTRA_PLATFORM_DIRS:
+        if not cand.is_file():
+            cand = d / f"{p.name}.yaml"
     if not cand.is_file():
         raise PlatformError(
             f"unknown platform {str(name_or_path)!r}; known platforms: "

@@ -11,16 +11,23 @@ EXP2 = f"{RESULTS}/exp2"
 EXP2_RES = f"{RESOURCES}/exp2"
 EXP2_BATCHES = batch_ids("exp2", config["exp2"])
 EXP2_BATCH_FILES = expand(f"{EXP2_RES}/batches/{{batch}}.csv", batch=EXP2_BATCHES)
+EXP2_SETS = list(config["exp2"]["parameter_sets"])
+EXP2_BEYOND_FILES = expand(f"{EXP2_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP2_SETS)
+# what the closed-loop jobs depend on (not the Monte Carlo, the extended search or the figures)
+EXP2_MISSION_CFG = batch_config(config["exp2"])
 PAPER_VALUES = "workflow/resources/paper_values.yaml"
 
 
 rule exp2_batch:
+    input:
+        platforms=batch_platform_files,
     output:
         csv=f"{EXP2_RES}/batches/{{batch}}.csv",
     wildcard_constraints:
-        batch=r"b\d{3}",
+        batch=r"(paper|realistic)_b\d{3}",
     params:
-        cfg=batch_config(config["exp2"]),
+        cfg=EXP2_MISSION_CFG,
+        realistic=REALISTIC,
     log:
         f"{LOGS}/exp2/exp2_batch_{{batch}}.log",
     benchmark:
@@ -29,6 +36,26 @@ rule exp2_batch:
         ENV
     script:
         "../scripts/exp2_batch.py"
+
+
+rule exp2_beyond:
+    input:
+        platforms=lambda w: realistic_files() if w.parameter_set == "realistic" else [],
+    output:
+        csv=f"{EXP2_RES}/beyond_{{parameter_set}}.csv",
+    wildcard_constraints:
+        parameter_set="paper|realistic",
+    params:
+        cfg={**EXP2_MISSION_CFG, "speeds_beyond": config["exp2"]["speeds_beyond"]},
+        realistic=REALISTIC,
+    log:
+        f"{LOGS}/exp2/exp2_beyond_{{parameter_set}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp2_beyond/{{parameter_set}}.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp2_beyond.py"
 
 
 rule exp2_parameter_mc:
@@ -51,10 +78,12 @@ rule exp2_parameter_mc:
 rule exp2_extended:
     input:
         batches=EXP2_BATCH_FILES,
+        platforms=realistic_files() if "realistic" in EXP2_SETS else [],
     output:
         extended=f"{EXP2_RES}/extended.csv",
     params:
-        cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "extended")},
+        cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "extended", "parameter_sets")},
+        realistic=REALISTIC,
     log:
         f"{LOGS}/exp2/exp2_extended.log",
     benchmark:
@@ -70,6 +99,8 @@ rule exp2_aggregate:
         batches=EXP2_BATCH_FILES,
         draws=rules.exp2_parameter_mc.output.draws,
         extended=rules.exp2_extended.output.extended,
+        beyond=EXP2_BEYOND_FILES,
+        platforms=realistic_files() if "realistic" in EXP2_SETS else [],
         paper_values=PAPER_VALUES,
     output:
         points=f"{EXP2}/sim_points.csv",
@@ -78,6 +109,7 @@ rule exp2_aggregate:
         quasi_steady_check=f"{EXP2}/quasi_steady_check.csv",
     params:
         cfg={k: v for k, v in config["exp2"].items() if k not in ("parameter_mc", "extended", "figures")},
+        realistic=REALISTIC,
     log:
         f"{LOGS}/exp2/exp2_aggregate.log",
     benchmark:

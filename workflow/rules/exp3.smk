@@ -19,13 +19,16 @@ EXP3_FROM_EXP2 = sorted(exp3_shared_batches(EXP3_CFG, config["exp2"]))
 
 
 rule exp3_batch:
+    input:
+        platforms=batch_platform_files,
     output:
         csv=f"{EXP3_RES}/batches/{{batch}}.csv",
     wildcard_constraints:
-        batch=r"b\d{3}",
+        batch=r"(paper|realistic)_b\d{3}",
     params:
         cfg=batch_config(EXP3_CFG),
         exp2_cfg=batch_config(config["exp2"]),
+        realistic=REALISTIC,
     log:
         f"{LOGS}/exp3/exp3_batch_{{batch}}.log",
     benchmark:

@@ -584,11 +584,50 @@ properties:
     - cases
     - speeds
     - capacity_factor
+    - parameter_sets
+    - transfer
+    - speeds_beyond
     - turbulence
     - parameter_mc
     - extended
     - figures
     properties:
+      parameter_sets:
+        type: array
+        items: {enum: [paper, realistic]}
+        minItems: 1
+        uniqueItems: true
+        description: Parameter sets flown by Experiments 2 and 3 (paper = the platform files; realistic = the M100-learned efficiencies transferred, rule transfer_platforms).
+      transfer:
+        type: object
+        additionalProperties: false
+        required: [reynolds_exponent]
+        properties:
+          reynolds_exponent:
+            type: number
+            minimum: 0
+            maximum: 1
+            description: n in Cd0 ~ Re^-n for the blade profile drag of other rotors.
+        description: How the M100 calibration transfers to other platforms (sim.experiments.exp23.transfer).
+      speeds_beyond:
+        type: object
+        additionalProperties: false
+        required: [step_ms, fraction_of_max, max_ms]
+        properties:
+          step_ms:
+            type: number
+            exclusiveMinimum: 0
+            description: Step of the closed-loop speeds above the grid (m/s).
+          fraction_of_max:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: Highest speed flown as a fraction of the maximum level airspeed.
+          max_ms:
+            type: number
+            exclusiveMinimum: 0
+            description: Highest speed flown in any case (m/s).
+        description: Closed-loop speeds above the grid so that the optima are interior (rule exp2_beyond).
       batch_size:
         type: integer
         minimum: 1

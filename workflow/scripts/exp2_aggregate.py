@@ -12,6 +12,7 @@ import yaml
 from sim.experiments.exp23.aggregate import concat_batches
 from sim.experiments.exp23.exp2 import exp2_tables
 from sim.io import log_to_file, write_csv_atomic
+from sim.vehicle.spec import add_platform_dir
 
 
 def main(smk) -> None:
@@ -22,7 +23,11 @@ def main(smk) -> None:
         paper = yaml.safe_load(fh)
     draws = pd.read_csv(smk.input.draws)
     ext = pd.read_csv(smk.input.extended)
-    out = exp2_tables(sim, smk.params.cfg, paper, draws, ext)
+    add_platform_dir(smk.params.realistic["dir"])
+    beyond = pd.concat([pd.read_csv(p) for p in smk.input.beyond], ignore_index=True)
+    out = exp2_tables(
+        sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond
+    )
     write_csv_atomic(sim, smk.output.points)
     for name in ("speed_curves", "table4", "quasi_steady_check"):
         write_csv_atomic(out[name], getattr(smk.output, name))

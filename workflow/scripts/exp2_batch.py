@@ -9,7 +9,10 @@ from sim.io import log_to_file
 def main(smk) -> None:
     """Run batch ``smk.wildcards.batch`` and write its CSV (the summary goes to the log)."""
     log_to_file(smk.log[0])
-    run_batch_job("exp2", smk.wildcards.batch, smk.params.cfg, smk.output.csv)
+    run_batch_job(
+        "exp2", smk.wildcards.batch, smk.params.cfg, smk.output.csv,
+        realistic=smk.params.realistic,
+    )  # fmt: skip
 
 
 if __name__ == "__main__" and "snakemake" in globals():

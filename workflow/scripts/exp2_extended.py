@@ -6,15 +6,20 @@ import sys
 import pandas as pd
 
 from sim.experiments.exp23.aggregate import concat_batches
-from sim.experiments.exp23.exp2 import extended_table
+from sim.experiments.exp23.exp2 import extended_table, per_set
 from sim.io import log_to_file, write_csv_atomic
+from sim.vehicle.spec import add_platform_dir
 
 
 def main(smk) -> None:
     """Write the extended-range optimum per case and model."""
     log_to_file(smk.log[0])
     sim = concat_batches([pd.read_csv(p, keep_default_na=True) for p in smk.input.batches])
-    table = extended_table(sim, smk.params.cfg)
+    add_platform_dir(smk.params.realistic["dir"])
+    table = per_set(
+        sim, smk.params.cfg, smk.params.realistic["variant"],
+        lambda sub, c, with_paper: {"t": extended_table(sub, c)},
+    )["t"]  # fmt: skip
     write_csv_atomic(table, smk.output.extended)
     logging.info("extended optimum:\n%s", table.to_string())
 

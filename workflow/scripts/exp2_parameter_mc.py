@@ -14,6 +14,9 @@ def main(smk) -> None:
     """Write the energy draws (case, model, draw, speed) of the parameter Monte Carlo."""
     log_to_file(smk.log[0])
     sim = concat_batches([pd.read_csv(p, keep_default_na=True) for p in smk.input.batches])
+    # the paper set only: the realistic set's uncertainty is its model-form spread
+    if "parameter_set" in sim:
+        sim = sim[sim["parameter_set"] == "paper"]
     draws = parameter_mc_curves(sim, smk.params.cfg)
     write_csv_atomic(draws, smk.output.draws)
     logging.info("%d draws x speeds x cases x models", len(draws))

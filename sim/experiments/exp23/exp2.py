@@ -25,7 +25,7 @@ from sim.experiments.exp23.aggregate import (
     nominal_curve,
     paper_verdict,
 )
-from sim.experiments.exp23.points import cases, speed_grid
+from sim.experiments.exp23.points import cases, parameter_sets, speed_grid
 from sim.models.paper import PAPER_RHO, paper_breakdown
 from sim.physics.atmosphere import Environment
 
@@ -34,6 +34,7 @@ __all__ = [
     "exp2_tables",
     "extended_table",
     "parameter_mc_curves",
+    "set_platform",
     "turbulence_curves",
 ]
 
@@ -224,22 +225,94 @@ def _paper_curve_rows(
     return rows, feas
 
 
+def set_platform(platform: str, parameter_set: str, variant: str) -> str:
+    """The platform name of a parameter set: the file itself (``paper``) or its transferred
+    realistic file ``<platform>_realistic_<variant>`` (on the platform search path)."""
+    return platform if parameter_set == "paper" else f"{platform}_realistic_{variant}"
+
+
+def _rename(frame: pd.DataFrame, names: Mapping[str, str]) -> pd.DataFrame:
+    out = frame.copy()
+    out["platform"] = [names.get(p, p) for p in out["platform"]]
+    return out
+
+
+def per_set(
+    sim: pd.DataFrame,
+    cfg: Mapping[str, Any],
+    variant: str,
+    fn: Any,
+    extra: Mapping[str, pd.DataFrame | None] | None = None,
+    sets: Sequence[str] | None = None,
+) -> dict[str, pd.DataFrame]:
+    """Run ``fn(sim_of_set, cfg_of_set, with_paper=..., **extra_of_set)`` per parameter set.
+
+    Within a set the cases are named by the set's platform (:func:`set_platform`), so every
+    function that loads a platform by name gets the set's file; ``extra`` frames with a
+    ``parameter_set`` column are filtered and renamed the same way. Returns ``fn``'s frames (a
+    dict) concatenated over the sets, each row with its ``parameter_set`` and base platform.
+    """
+    out: dict[str, list[pd.DataFrame]] = {}
+    for ps in sets or parameter_sets(cfg):
+        names = {p: set_platform(p, ps, variant) for p, _ in cases(cfg)}
+        back = {v: k for k, v in names.items()}
+        sub = sim[sim["parameter_set"] == ps] if "parameter_set" in sim else sim
+        c = {**cfg, "cases": [{**k, "platform": names[k["platform"]]} for k in cfg["cases"]]}
+        kw = {}
+        for key, frame in (extra or {}).items():
+            if frame is not None and "parameter_set" in frame:
+                frame = frame[frame["parameter_set"] == ps]
+            kw[key] = None if frame is None else _rename(frame, names)
+        res = fn(_rename(sub, names), c, with_paper=ps == "paper", **kw)
+        for key, frame in res.items():
+            frame = _rename(frame, back)
+            if "parameter_set" in frame:
+                frame = frame.drop(columns="parameter_set")
+            frame.insert(1, "parameter_set", ps)
+            out.setdefault(key, []).append(frame)
+    return {k: pd.concat(v, ignore_index=True) for k, v in out.items()}
+
+
 def exp2_tables(
     sim: pd.DataFrame,
     cfg: Mapping[str, Any],
     paper_values: Mapping[str, Any],
     mc_draws: pd.DataFrame | None = None,
     ext: pd.DataFrame | None = None,
+    variant: str = "",
+    beyond: pd.DataFrame | None = None,
 ) -> dict[str, pd.DataFrame]:
-    """Experiment 2: ``speed_curves``, ``table4`` and ``quasi_steady_check`` frames.
+    """Experiment 2: ``speed_curves``, ``table4`` and ``quasi_steady_check`` frames, every row
+    with its ``parameter_set`` (the closed loop per set; the paper's equations once).
 
     ``mc_draws`` and ``ext`` are the outputs of :func:`parameter_mc_curves` and
-    :func:`extended_table` (computed here when not given).
+    :func:`extended_table` (computed here when not given); ``variant`` names the realistic
+    set's physics variant (its platform files must be on the platform search path);
+    ``beyond``: closed-loop rows above the grid (rule ``exp2_beyond``), which give the
+    ``*_closed_loop`` optimum columns of Table 4 (grid + beyond).
     """
+
+    def fn(sub, c, with_paper, mc_draws=None, ext=None, beyond=None):
+        return _set_tables(sub, c, paper_values, mc_draws, ext, with_paper, beyond)
+
+    extra = {"mc_draws": mc_draws, "ext": ext, "beyond": beyond}
+    return per_set(sim, cfg, variant, fn, extra)
+
+
+def _set_tables(
+    sim: pd.DataFrame,
+    cfg: Mapping[str, Any],
+    paper_values: Mapping[str, Any],
+    mc_draws: pd.DataFrame | None,
+    ext: pd.DataFrame | None,
+    with_paper: bool,
+    beyond: pd.DataFrame | None = None,
+) -> dict[str, pd.DataFrame]:
+    """:func:`exp2_tables` for one parameter set (cases named by their set's platform)."""
     env, dist, height = _env(cfg)
+    speeds = speed_grid(cfg["speeds"])
     mc_draws = parameter_mc_curves(sim, cfg) if mc_draws is None else mc_draws
     ext = extended_table(sim, cfg) if ext is None else ext
-    speeds = speed_grid(cfg["speeds"])
     curves, table, checks = [], [], []
     for platform, m in cases(cfg):
         nom = nominal_curve(sim, platform, m, speeds)
@@ -261,6 +334,10 @@ def exp2_tables(
             if np.isfinite(r["energy_wh"])
         ]
         opt = curve_optimum(nom["speed_ms"], nom["energy_wh"])
+        extra = _beyond_rows(beyond, platform, m)
+        if len(extra):
+            rows_b = _sim_curve_rows(platform, m, extra, extra.iloc[:0], np.empty((0, len(extra))))
+            curves += [r | {"beyond_grid": True} for r in rows_b]
         table.append(
             _t4_row(
                 platform,
@@ -275,8 +352,11 @@ def exp2_tables(
                 paper_values,
             )
             | _ext_row(ext, platform, m, "sim")
+            | _closed_loop_optimum(nom, extra)
         )
-        # --- paper equations ---
+        if not with_paper:
+            continue
+        # --- paper equations (only with the paper's parameters) ---
         e_paper = [
             paper_breakdown(platform, m, v, distance_m=dist, rho=PAPER_RHO).energy_wh
             for v in speeds
@@ -303,6 +383,28 @@ def exp2_tables(
         "speed_curves": pd.DataFrame(curves),
         "table4": pd.DataFrame(table),
         "quasi_steady_check": pd.DataFrame(checks),
+    }
+
+
+def _beyond_rows(beyond: pd.DataFrame | None, platform: str, m: float) -> pd.DataFrame:
+    """The case's closed-loop rows above the grid (may be empty), sorted by speed."""
+    if beyond is None or beyond.empty:
+        return pd.DataFrame(columns=["speed_ms", "energy_wh"])
+    sel = beyond[(beyond["platform"] == platform) & (beyond["payload_kg"] == m)]
+    return sel.sort_values("speed_ms").reset_index(drop=True)
+
+
+def _closed_loop_optimum(nom: pd.DataFrame, extra: pd.DataFrame) -> dict[str, Any]:
+    """Optimum of the closed loop on the grid and the speeds above it (Table 4)."""
+    full = pd.concat([nom[["speed_ms", "energy_wh"]], extra[["speed_ms", "energy_wh"]]])
+    full = full.sort_values("speed_ms")
+    o = curve_optimum(full["speed_ms"], full["energy_wh"])
+    return {
+        "v_opt_closed_loop_ms": o["v_opt_ms"],
+        "e_min_closed_loop_wh": o["e_min_wh"],
+        "interior_closed_loop": o["interior"],
+        "max_speed_closed_loop_ms": float(full["speed_ms"].max()),
+        "n_beyond_grid": len(extra),
     }
 
 
@@ -339,7 +441,7 @@ def _t4_row(
         else:
             for k in ("v_opt", "e_min"):
                 row[f"{k}_{tag}_lo"] = row[f"{k}_{tag}_hi"] = _NAN
-    pv = paper_values["table4"][platform]
+    pv = paper_values["table4"][platform.split("_realistic_")[0]]
     row.update(
         paper_v_opt_ms=pv["v_opt_ms"],
         paper_e_min_lo_wh=pv["e_min_wh"][0],

@@ -20,6 +20,7 @@ from sim.experiments.exp23.points import (
     baseline_scenario,
     cases,
     named_scenarios,
+    parameter_sets,
     scan_scenarios,
     speed_grid,
     unnamed,
@@ -59,10 +60,12 @@ def exp3_tables(
         )
         d["paper_change_pct"] = paper_values["densities"].get(d["scenario"], _NAN)
     curves, wind = [], []
+    series = [("sim", ps) for ps in parameter_sets(cfg)] + [("paper", "paper")]
     for platform, m in cases(cfg):
-        for model in ("sim", "paper"):
+        for model, ps in series:
             cv = {
-                s.name: _scenario_curve(by_key, platform, m, s, speeds, model, dist) for s in named
+                s.name: _scenario_curve(by_key, platform, m, s, speeds, model, dist, ps)
+                for s in named
             }
             for s in named:
                 c = cv[s.name]
@@ -73,6 +76,7 @@ def exp3_tables(
                             "payload_kg": m,
                             "scenario": s.name,
                             "model": model,
+                            "parameter_set": ps,
                             "wind_along_ms": s.wind_along_ms,
                             "wind_cross_ms": s.wind_cross_ms,
                             "temperature_c": s.temperature_c,
@@ -81,13 +85,14 @@ def exp3_tables(
                         }
                     )
             for s in scan:
-                c = _scenario_curve(by_key, platform, m, s, scan_speeds, model, dist)
+                c = _scenario_curve(by_key, platform, m, s, scan_speeds, model, dist, ps)
                 o = curve_optimum(c["speed_ms"], c["energy_wh"])
                 wind.append(
                     {
                         "platform": platform,
                         "payload_kg": m,
                         "model": model,
+                        "parameter_set": ps,
                         "wind_along_ms": s.wind_along_ms,
                         "v_opt_ms": o["v_opt_ms"],
                         "airspeed_at_opt_ms": abs(o["v_opt_ms"] - s.wind_along_ms),
@@ -114,12 +119,13 @@ def _scenario_curve(
     grid: Sequence[float],
     model: str,
     dist: float,
+    parameter_set: str = "paper",
 ) -> pd.DataFrame:
     """One energy-speed curve of a scenario, closed loop (looked up by key) or paper model."""
     rows = []
     for v in grid:
         if model == "sim":
-            r = by_key.loc[Point(platform, m, v, unnamed(s), 0).key]
+            r = by_key.loc[Point(platform, m, v, unnamed(s), 0, parameter_set).key]
             rows.append(
                 {
                     "energy_wh": r["energy_wh"],
@@ -161,14 +167,18 @@ def _table3(
     ev: pd.DataFrame, named: list[Scenario], base: Scenario, paper_values: Mapping[str, Any]
 ) -> pd.DataFrame:
     rows = []
-    for (platform, m, model), g in ev.groupby(["platform", "payload_kg", "model"], sort=False):
+    keys = ["platform", "payload_kg", "model", "parameter_set"]
+    for (platform, m, model, ps), g in ev.groupby(keys, sort=False):
         b = g[g["scenario"] == base.name].sort_values("speed_ms")
         ob = curve_optimum(b["speed_ms"], b["energy_wh"])
+        v_paper = float(paper_values["table4"][platform]["v_opt_ms"])
+        e_base_at_paper = _spline_at(b["speed_ms"].to_numpy(), b["energy_wh"].to_numpy(), v_paper)
         for s in named:
             c = g[g["scenario"] == s.name].sort_values("speed_ms")
             sp, en = c["speed_ms"].to_numpy(), c["energy_wh"].to_numpy()
             o = curve_optimum(sp, en)
             e_at_base = _spline_at(sp, en, ob["v_opt_ms"])
+            e_at_paper = _spline_at(sp, en, v_paper)
             near = int(np.argmin(np.abs(sp - o["v_opt_ms"]))) if np.isfinite(o["v_opt_ms"]) else 0
             pv = paper_values["table3"].get(s.name, {}).get(platform, {})
             e_p, c_p = pv.get("energy_wh", [None, None]), pv.get("change_pct", [None, None])
@@ -178,6 +188,7 @@ def _table3(
                     "payload_kg": m,
                     "scenario": s.name,
                     "model": model,
+                    "parameter_set": ps,
                     "rho_kgm3": float(c["rho_kgm3"].iloc[0]),
                     "v_base_opt_ms": ob["v_opt_ms"],
                     "energy_wh": e_at_base,
@@ -186,6 +197,9 @@ def _table3(
                     "e_min_wh": o["e_min_wh"],
                     "change_own_opt_pct": penalty_pct(o["e_min_wh"], ob["e_min_wh"]),
                     "adapt_saving_pct": 100.0 * (e_at_base - o["e_min_wh"]) / e_at_base,
+                    "v_paper_ms": v_paper,
+                    "energy_at_paper_speed_wh": e_at_paper,
+                    "change_at_paper_speed_pct": penalty_pct(e_at_paper, e_base_at_paper),
                     "interior": o["interior"],
                     "feasible_at_opt": bool(c["feasible"].iloc[near]),
                     "note": o["note"],

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 __all__ = [
+    "PARAMETER_SETS",
     "WIND_DIRECTIONS",
     "Point",
     "Scenario",
@@ -32,6 +33,7 @@ __all__ = [
     "exp3_shared_batches",
     "make_batches",
     "named_scenarios",
+    "parameter_sets",
     "points_for",
     "scan_scenarios",
     "scenario_from_config",
@@ -44,6 +46,9 @@ __all__ = [
 ]
 
 WIND_DIRECTIONS = ("calm", "head", "tail", "cross")
+#: ``paper``: the platform files (Choi 2026's parameters); ``realistic``: the M100-learned
+#: efficiencies transferred to each platform (sim.experiments.exp23.transfer).
+PARAMETER_SETS = ("paper", "realistic")
 # Seeds are taken modulo 2**31 so they fit every consumer (numpy accepts larger ones too).
 _SEED_MODULUS = 2**31
 
@@ -135,20 +140,22 @@ def wind_scan_scenarios(scan: Mapping[str, Any], base: Mapping[str, Any]) -> lis
 
 @dataclass(frozen=True, order=True)
 class Point:
-    """One closed-loop mission (see module docstring). ``draw`` 0 is the nominal run."""
+    """One closed-loop mission (see module docstring). ``draw`` 0 is the nominal run;
+    ``parameter_set`` names the platform's parameter set (:data:`PARAMETER_SETS`)."""
 
     platform: str
     payload_kg: float
     speed_ms: float
     scenario: Scenario
     draw: int = 0
+    parameter_set: str = "paper"
 
     @property
     def key(self) -> str:
         """Canonical key: every input that changes the result, nothing else."""
         return (
-            f"{self.platform}|m={self.payload_kg:g}|v={self.speed_ms:g}|"
-            f"{self.scenario.physics_key()}|draw={self.draw}"
+            f"{self.platform}|set={self.parameter_set}|m={self.payload_kg:g}|"
+            f"v={self.speed_ms:g}|{self.scenario.physics_key()}|draw={self.draw}"
         )
 
     @property
@@ -182,6 +189,15 @@ def speed_grid(spec: Mapping[str, Any] | Sequence[float]) -> list[float]:
     return sorted(speeds)
 
 
+def parameter_sets(cfg: Mapping[str, Any]) -> list[str]:
+    """The parameter sets a config section flies (default ``["paper"]``); unknown ones raise."""
+    sets = [str(x) for x in cfg.get("parameter_sets", ["paper"])]
+    bad = [x for x in sets if x not in PARAMETER_SETS]
+    if bad or not sets or len(set(sets)) != len(sets):
+        raise ValueError(f"parameter_sets must be distinct values of {PARAMETER_SETS}, got {sets}")
+    return sets
+
+
 def cases(cfg: Mapping[str, Any]) -> list[tuple[str, float]]:
     """(platform, payload) pairs of ``cfg['cases']`` in config order; duplicates raise."""
     out = []
@@ -207,12 +223,13 @@ def exp2_points(cfg: Mapping[str, Any]) -> list[Point]:
     speeds = speed_grid(cfg["speeds"])
     turb_speeds = speed_grid(turb["speeds"]) if int(turb["draws"]) > 0 else []
     pts = set()
-    for platform, m in cases(cfg):
-        for v in speeds:
-            pts.add(Point(platform, m, v, base, 0))
-        for d in range(1, int(turb["draws"]) + 1):
-            for v in turb_speeds:
-                pts.add(Point(platform, m, v, turb_scn, d))
+    for ps in parameter_sets(cfg):
+        for platform, m in cases(cfg):
+            for v in speeds:
+                pts.add(Point(platform, m, v, base, 0, ps))
+            for d in range(1, int(turb["draws"]) + 1):
+                for v in turb_speeds:
+                    pts.add(Point(platform, m, v, turb_scn, d, ps))
     return sorted(pts, key=lambda p: p.key)
 
 
@@ -249,11 +266,12 @@ def exp3_points(cfg: Mapping[str, Any]) -> list[Point]:
     named = named_scenarios(cfg)
     scan = scan_scenarios(cfg)
     by_key: dict[str, Point] = {}
-    for platform, m in cases(cfg):
-        for scn, grid in [(s, speeds) for s in named] + [(s, scan_speeds) for s in scan]:
-            for v in grid:
-                p = Point(platform, m, v, unnamed(scn), 0)
-                by_key.setdefault(p.key, p)
+    for ps in parameter_sets(cfg):
+        for platform, m in cases(cfg):
+            for scn, grid in [(s, speeds) for s in named] + [(s, scan_speeds) for s in scan]:
+                for v in grid:
+                    p = Point(platform, m, v, unnamed(scn), 0, ps)
+                    by_key.setdefault(p.key, p)
     return [by_key[k] for k in sorted(by_key)]
 
 
@@ -314,7 +332,8 @@ def points_for(
 
 
 def make_batches(points: Sequence[Point], batch_size: int) -> dict[str, list[Point]]:
-    """Chunk the key-sorted points into batches of ``batch_size`` (the last may be smaller).
+    """Chunk the key-sorted points into batches of ``batch_size`` per parameter set (ids
+    ``<set>_b000``, ...; the last of a set may be smaller).
 
     Points are ordered by an estimate of their cost (mission time ~ 1/speed) interleaved
     round-robin so that batches take similar wall time; the assignment depends only on the set
@@ -322,14 +341,19 @@ def make_batches(points: Sequence[Point], batch_size: int) -> dict[str, list[Poi
     """
     if batch_size < 1:
         raise ValueError(f"batch_size must be >= 1, got {batch_size}")
-    uniq = sorted(set(points), key=lambda p: p.key)
-    n_batches = max(1, math.ceil(len(uniq) / batch_size))
-    # Longest first (lowest speed), then deal them out like cards: balanced batch costs.
-    by_cost = sorted(uniq, key=lambda p: (p.speed_ms, p.key))
-    batches: dict[str, list[Point]] = {f"b{i:03d}": [] for i in range(n_batches)}
-    ids = list(batches)
-    for i, p in enumerate(by_cost):
-        batches[ids[i % n_batches]].append(p)
+    batches: dict[str, list[Point]] = {}
+    for ps in PARAMETER_SETS:  # one batch never mixes parameter sets (separate inputs)
+        uniq = sorted({p for p in points if p.parameter_set == ps}, key=lambda p: p.key)
+        if not uniq:
+            continue
+        n_batches = max(1, math.ceil(len(uniq) / batch_size))
+        # Longest first (lowest speed), then deal them out like cards: balanced batch costs.
+        by_cost = sorted(uniq, key=lambda p: (p.speed_ms, p.key))
+        ids = [f"{ps}_b{i:03d}" for i in range(n_batches)]
+        for b in ids:
+            batches[b] = []
+        for i, p in enumerate(by_cost):
+            batches[ids[i % n_batches]].append(p)
     return batches
 
 
@@ -343,9 +367,11 @@ def batch_ids(
 #: Config keys that only the aggregation, the uncertainty analysis or the figures read: a batch
 #: job does not depend on them, so they are kept out of its Snakemake params (changing, say, the
 #: number of parameter Monte Carlo draws must not rerun the closed-loop missions).
-AGGREGATE_ONLY_KEYS: frozenset[str] = frozenset({"parameter_mc", "extended", "figures"})
+AGGREGATE_ONLY_KEYS: frozenset[str] = frozenset(
+    {"parameter_mc", "extended", "figures", "transfer", "model_form", "speeds_beyond"}
+)
 #: Keys of Experiment 3 that are Experiment 2's (one home: config ``exp2``).
-SHARED_WITH_EXP2: tuple[str, ...] = ("mission", "capacity_factor")
+SHARED_WITH_EXP2: tuple[str, ...] = ("mission", "capacity_factor", "parameter_sets")
 
 
 def batch_config(cfg: Mapping[str, Any]) -> dict[str, Any]:

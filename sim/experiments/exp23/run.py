@@ -33,6 +33,7 @@ import math
 import os
 import time
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -55,11 +56,13 @@ __all__ = [
     "real_pack_replay",
     "run_batch",
     "run_point",
+    "spec_for",
 ]
 
 ROW_COLUMNS = [
     "key",
     "platform",
+    "parameter_set",
     "payload_kg",
     "speed_ms",
     "temperature_c",
@@ -165,19 +168,35 @@ def real_pack_replay(spec: PlatformSpec, temperature_c: float, log: pd.DataFrame
     )
 
 
+def spec_for(point: Point, realistic: Mapping[str, Any] | None = None) -> PlatformSpec:
+    """The platform of a point in its parameter set: the platform file (``paper``) or the
+    transferred file ``<dir>/<platform>_realistic_<variant>.yaml`` (``realistic``; ``realistic``
+    = ``{dir, variant}``, see sim.experiments.exp23.transfer)."""
+    if point.parameter_set == "paper":
+        return load_platform(point.platform)
+    if point.parameter_set == "realistic":
+        if not realistic:
+            raise ValueError(f"{point.key}: the realistic parameter set needs its platform files")
+        name = f"{point.platform}_realistic_{realistic['variant']}.yaml"
+        return load_platform(Path(realistic["dir"]) / name)
+    raise ValueError(f"{point.key}: unknown parameter set {point.parameter_set!r}")
+
+
 def run_point(
     point: Point,
     mission_cfg: Mapping[str, Any],
     capacity_factor: float,
     spec: PlatformSpec | None = None,
+    realistic: Mapping[str, Any] | None = None,
 ) -> dict:
     """Fly one point (see module docstring) and return its CSV row as a dict.
 
-    ``spec`` overrides the platform named by the point (tests use a smaller pack).
+    ``spec`` overrides the platform of the point (tests use a smaller pack); otherwise
+    :func:`spec_for` picks it from the point's parameter set.
     """
     if not (math.isfinite(capacity_factor) and capacity_factor >= 1.0):
         raise ValueError(f"capacity_factor must be >= 1, got {capacity_factor!r}")
-    spec = spec if spec is not None else load_platform(point.platform)
+    spec = spec if spec is not None else spec_for(point, realistic)
     env = environment_for(point, float(mission_cfg["heading_deg"]))
     mission = StraightMission(
         distance_m=float(mission_cfg["distance_m"]),
@@ -189,6 +208,7 @@ def run_point(
     row: dict[str, Any] = {
         "key": point.key,
         "platform": point.platform,
+        "parameter_set": point.parameter_set,
         "payload_kg": point.payload_kg,
         "speed_ms": point.speed_ms,
         "temperature_c": s.temperature_c,
@@ -260,10 +280,14 @@ def run_point(
 
 
 def run_batch(
-    points: Sequence[Point], mission_cfg: Mapping[str, Any], capacity_factor: float
+    points: Sequence[Point],
+    mission_cfg: Mapping[str, Any],
+    capacity_factor: float,
+    realistic: Mapping[str, Any] | None = None,
 ) -> pd.DataFrame:
     """Run the points of one batch in this process; rows in key order."""
-    rows = [run_point(p, mission_cfg, capacity_factor) for p in sorted(points, key=lambda p: p.key)]
+    pts = sorted(points, key=lambda p: p.key)
+    rows = [run_point(p, mission_cfg, capacity_factor, realistic=realistic) for p in pts]
     return pd.DataFrame(rows, columns=ROW_COLUMNS)
 
 
@@ -273,6 +297,7 @@ def run_batch_job(
     cfg: Mapping[str, Any],
     out: str | os.PathLike[str],
     exp2_cfg: Mapping[str, Any] | None = None,
+    realistic: Mapping[str, Any] | None = None,
 ) -> pd.DataFrame:
     """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``.
 
@@ -285,10 +310,44 @@ def run_batch_job(
     if batch not in batches:
         raise ValueError(f"{experiment}: unknown batch {batch!r} (have {list(batches)[:3]}...)")
     t0 = time.perf_counter()
-    df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]))
+    df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic)
     write_csv_atomic(df, out)
     logging.getLogger(__name__).info(
         "%s batch %s: %d points, %d feasible, %.1f s", experiment, batch, len(df),
         int(df["feasible"].sum()), time.perf_counter() - t0,
     )  # fmt: skip
     return df
+
+
+def beyond_points(
+    cfg: Mapping[str, Any], parameter_set: str, realistic: Mapping[str, Any] | None
+) -> list[Point]:
+    """Closed-loop points above the speed grid, up to each case's limit (Experiment 2).
+
+    For every case: speeds from the grid's top + ``speeds_beyond.step_ms`` up to
+    ``fraction_of_max`` of the platform's maximum level airspeed (tilt/thrust limit of the trim,
+    :func:`sim.physics.quasi_steady.max_level_airspeed`, at the mission height) and at most
+    ``max_ms``; nominal scenario (calm, no turbulence).
+    """
+    from sim.experiments.exp23.points import cases, scenario_from_config, speed_grid
+    from sim.physics.quasi_steady import max_level_airspeed
+
+    b = cfg["speeds_beyond"]
+    step, frac, cap = float(b["step_ms"]), float(b["fraction_of_max"]), float(b["max_ms"])
+    top = max(speed_grid(cfg["speeds"]))
+    base = scenario_from_config("baseline", cfg["environment"])
+    env = Environment(
+        temperature_c=base.temperature_c, relative_humidity_pct=base.relative_humidity_pct
+    )
+    out = []
+    for platform, m in cases(cfg):
+        spec = spec_for(Point(platform, m, top, base, 0, parameter_set), realistic)
+        try:
+            v_max, _ = max_level_airspeed(spec, m, env, float(cfg["mission"]["altitude_m"]), cap)
+        except ValueError:  # cannot hover with this payload: no point flies beyond the grid
+            continue
+        v = top + step
+        while v <= min(frac * v_max, cap) + 1e-9:
+            out.append(Point(platform, m, round(v, 9), base, 0, parameter_set))
+            v += step
+    return out
