@@ -144,3 +144,33 @@ def test_batch_params_exclude_aggregate_only_keys_but_keep_every_point():
     assert points_for("exp3", batch_config(exp3), batch_config(exp2)) == points_for(
         "exp3", exp3, exp2
     )
+
+
+def test_parameter_sets_have_their_own_keys_and_batches() -> None:
+    from sim.experiments.exp23.points import (
+        Point,
+        Scenario,
+        exp2_points,
+        make_batches,
+        parameter_sets,
+    )
+
+    a = Point("iris", 0.3, 8.0, Scenario("b"), 0, "paper")
+    b = Point("iris", 0.3, 8.0, Scenario("b"), 0, "realistic")
+    assert a.key != b.key and a.seed != b.seed and "set=realistic" in b.key
+    cfg = {
+        "cases": [{"platform": "iris", "payloads_kg": [0.3]}],
+        "speeds": [4.0, 8.0],
+        "environment": {"temperature_c": 25.0, "relative_humidity_pct": 50.0},
+        "turbulence": {"sigma_ms": 0.5, "draws": 0, "speeds": [4.0]},
+        "parameter_sets": ["paper", "realistic"],
+    }
+    pts = exp2_points(cfg)
+    assert len(pts) == 4 and {p.parameter_set for p in pts} == {"paper", "realistic"}
+    batches = make_batches(pts, 3)
+    assert set(batches) == {"paper_b000", "realistic_b000"}
+    for bid, ps in batches.items():
+        assert {p.parameter_set for p in ps} == {bid.split("_b")[0]}  # never mixed
+    with pytest.raises(ValueError, match="parameter_sets must be distinct"):
+        parameter_sets({"parameter_sets": ["paper", "guess"]})
+    assert parameter_sets({}) == ["paper"]

@@ -20,7 +20,7 @@ PAPER_VALUES = "workflow/resources/paper_values.yaml"
 
 rule exp2_batch:
     input:
-        platforms=batch_platform_files,
+        platforms=lambda w: REALISTIC_FILES if w.batch.startswith("realistic_") else [],
     output:
         csv=f"{EXP2_RES}/batches/{{batch}}.csv",
     wildcard_constraints:
@@ -40,7 +40,7 @@ rule exp2_batch:
 
 rule exp2_beyond:
     input:
-        platforms=lambda w: realistic_files() if w.parameter_set == "realistic" else [],
+        platforms=lambda w: REALISTIC_FILES if w.parameter_set == "realistic" else [],
     output:
         csv=f"{EXP2_RES}/beyond_{{parameter_set}}.csv",
     wildcard_constraints:
@@ -78,12 +78,14 @@ rule exp2_parameter_mc:
 rule exp2_extended:
     input:
         batches=EXP2_BATCH_FILES,
-        platforms=realistic_files() if "realistic" in EXP2_SETS else [],
+        platforms=REALISTIC_VARIANT_FILES if "realistic" in EXP2_SETS else [],
     output:
         extended=f"{EXP2_RES}/extended.csv",
+        model_form=f"{EXP2_RES}/model_form.csv",
     params:
         cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "extended", "parameter_sets")},
         realistic=REALISTIC,
+        variants=config["exp1"]["fit"]["variants"],
     log:
         f"{LOGS}/exp2/exp2_extended.log",
     benchmark:
@@ -99,8 +101,9 @@ rule exp2_aggregate:
         batches=EXP2_BATCH_FILES,
         draws=rules.exp2_parameter_mc.output.draws,
         extended=rules.exp2_extended.output.extended,
+        model_form=rules.exp2_extended.output.model_form,
         beyond=EXP2_BEYOND_FILES,
-        platforms=realistic_files() if "realistic" in EXP2_SETS else [],
+        platforms=REALISTIC_FILES if "realistic" in EXP2_SETS else [],
         paper_values=PAPER_VALUES,
     output:
         points=f"{EXP2}/sim_points.csv",

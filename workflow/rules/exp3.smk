@@ -20,7 +20,7 @@ EXP3_FROM_EXP2 = sorted(exp3_shared_batches(EXP3_CFG, config["exp2"]))
 
 rule exp3_batch:
     input:
-        platforms=batch_platform_files,
+        platforms=lambda w: REALISTIC_FILES if w.batch.startswith("realistic_") else [],
     output:
         csv=f"{EXP3_RES}/batches/{{batch}}.csv",
     wildcard_constraints:

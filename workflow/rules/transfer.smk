@@ -7,7 +7,7 @@ rule transfer_platforms:
     input:
         variants=rules.exp1_sensitivity.output.variants,
     output:
-        realistic_files(config["exp1"]["fit"]["variants"]),
+        REALISTIC_VARIANT_FILES,
     params:
         reference=config["exp1"]["platform"],
         transfer=config["exp2"]["transfer"],

@@ -25,8 +25,9 @@ def main(smk) -> None:
     ext = pd.read_csv(smk.input.extended)
     add_platform_dir(smk.params.realistic["dir"])
     beyond = pd.concat([pd.read_csv(p) for p in smk.input.beyond], ignore_index=True)
+    form = pd.read_csv(smk.input.model_form)
     out = exp2_tables(
-        sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond
+        sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond, form
     )
     write_csv_atomic(sim, smk.output.points)
     for name in ("speed_curves", "table4", "quasi_steady_check"):

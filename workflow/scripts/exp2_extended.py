@@ -6,7 +6,7 @@ import sys
 import pandas as pd
 
 from sim.experiments.exp23.aggregate import concat_batches
-from sim.experiments.exp23.exp2 import extended_table, per_set
+from sim.experiments.exp23.exp2 import extended_table, model_form_table, per_set
 from sim.io import log_to_file, write_csv_atomic
 from sim.vehicle.spec import add_platform_dir
 
@@ -21,6 +21,11 @@ def main(smk) -> None:
         lambda sub, c, with_paper: {"t": extended_table(sub, c)},
     )["t"]  # fmt: skip
     write_csv_atomic(table, smk.output.extended)
+    if "realistic" in smk.params.cfg["parameter_sets"]:
+        form = model_form_table(sim, smk.params.cfg, smk.params.variants)
+    else:
+        form = pd.DataFrame(columns=["platform", "payload_kg", "variant"])
+    write_csv_atomic(form, smk.output.model_form)
     logging.info("extended optimum:\n%s", table.to_string())
 
 

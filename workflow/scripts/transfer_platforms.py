@@ -28,7 +28,7 @@ def main(smk) -> None:
         path = Path(out)
         platform, variant = path.stem.split("_realistic_")
         row = variants.loc[variant]
-        cal = calibration_from_row(row.rename({"variant": "physics"}))
+        cal = calibration_from_row(row)
         doc = realistic_document(
             load_platform(platform), reference, cal, n,
             transfer_source(row, smk.input.variants), path.stem,

@@ -33,6 +33,7 @@ __all__ = [
     "EXTENDED_KEYS",
     "exp2_tables",
     "extended_table",
+    "model_form_table",
     "parameter_mc_curves",
     "set_platform",
     "turbulence_curves",
@@ -125,6 +126,42 @@ def extended_table(sim: pd.DataFrame, cfg: Mapping[str, Any]) -> pd.DataFrame:
         rows.append({"platform": platform, "payload_kg": m, "model": "sim", **ext})
         rows.append({"platform": platform, "payload_kg": m, "model": "paper", **ext_p})
     return pd.DataFrame(rows, columns=["platform", "payload_kg", "model", *EXTENDED_KEYS])
+
+
+def model_form_table(
+    sim: pd.DataFrame, cfg: Mapping[str, Any], variants: Sequence[str]
+) -> pd.DataFrame:
+    """Model-form spread of the realistic set: per case and physics variant, the quasi-steady
+    optimum (:func:`sim.experiments.exp23.extended.extended_optimum`) with that variant's
+    transferred platform and the realistic closed loop's non-cruise energy and cruise distance.
+
+    The spread between the variants is the uncertainty from the choice of physics (all fitted
+    to the same M100 flights), beside the parameter draws of the paper set.
+    """
+    env, _, height = _env(cfg)
+    speeds = speed_grid(cfg["speeds"])
+    real = sim[sim["parameter_set"] == "realistic"] if "parameter_set" in sim else sim
+    rows = []
+    for platform, m in cases(cfg):
+        nom = nominal_curve(real, platform, m, speeds)
+        for v in variants:
+            recs = [r | {"platform": set_platform(platform, "realistic", v)}
+                    for r in nom.to_dict("records")]  # fmt: skip
+            ext = _extended(extended.extended_optimum, recs, env, height, cfg["extended"])
+            rows.append({"platform": platform, "payload_kg": m, "variant": v, **ext})
+    return pd.DataFrame(rows, columns=["platform", "payload_kg", "variant", *EXTENDED_KEYS])
+
+
+def _form_band(form: pd.DataFrame | None, platform: str, m: float) -> dict[str, Any]:
+    """Range over the physics variants of the realistic-set optimum (Table 4)."""
+    keys = ("v_opt_form_lo", "v_opt_form_hi", "e_min_form_lo", "e_min_form_hi")
+    if form is None or form.empty:
+        return dict.fromkeys(keys, _NAN)
+    sel = form[(form["platform"] == platform) & (form["payload_kg"] == m)]
+    v, e = sel["v_opt_extended_ms"].to_numpy(float), sel["e_min_extended_wh"].to_numpy(float)
+    if not np.isfinite(v).any():
+        return dict.fromkeys(keys, _NAN)
+    return dict(zip(keys, (np.nanmin(v), np.nanmax(v), np.nanmin(e), np.nanmax(e)), strict=True))
 
 
 def _ext_row(ext: pd.DataFrame, platform: str, m: float, model: str) -> dict[str, Any]:
@@ -281,6 +318,7 @@ def exp2_tables(
     ext: pd.DataFrame | None = None,
     variant: str = "",
     beyond: pd.DataFrame | None = None,
+    form: pd.DataFrame | None = None,
 ) -> dict[str, pd.DataFrame]:
     """Experiment 2: ``speed_curves``, ``table4`` and ``quasi_steady_check`` frames, every row
     with its ``parameter_set`` (the closed loop per set; the paper's equations once).
@@ -289,14 +327,24 @@ def exp2_tables(
     :func:`extended_table` (computed here when not given); ``variant`` names the realistic
     set's physics variant (its platform files must be on the platform search path);
     ``beyond``: closed-loop rows above the grid (rule ``exp2_beyond``), which give the
-    ``*_closed_loop`` optimum columns of Table 4 (grid + beyond).
+    ``*_closed_loop`` optimum columns of Table 4 (grid + beyond); ``form``: the
+    :func:`model_form_table` (its range gives the realistic rows' ``*_form_lo/hi`` columns).
     """
 
     def fn(sub, c, with_paper, mc_draws=None, ext=None, beyond=None):
         return _set_tables(sub, c, paper_values, mc_draws, ext, with_paper, beyond)
 
     extra = {"mc_draws": mc_draws, "ext": ext, "beyond": beyond}
-    return per_set(sim, cfg, variant, fn, extra)
+    out = per_set(sim, cfg, variant, fn, extra)
+    t4 = out["table4"]
+    band_rows = [
+        _form_band(form, r.platform, r.payload_kg)
+        if (r.parameter_set == "realistic" and r.model == "sim")
+        else _form_band(None, r.platform, r.payload_kg)
+        for r in t4.itertuples()
+    ]
+    out["table4"] = pd.concat([t4, pd.DataFrame(band_rows, index=t4.index)], axis=1)
+    return out
 
 
 def _set_tables(

@@ -1,10 +1,11 @@
 """Figures of Experiments 2 and 3 (matplotlib; PNG + SVG, deterministic output).
 
-Figure 2: energy vs cruise speed, one panel per platform, every payload, closed loop (solid,
-circles; hollow = infeasible with the real battery) and the paper's Eqs. (3)-(9) (dashed),
-spline optimum marked (star), parameter-uncertainty band shaded. Figure 3: the same per
-platform for every Experiment 3 scenario (closed loop). Wind plot: energy-optimal ground speed
-and the airspeed at the optimum vs along-track wind.
+Figure 2: energy vs cruise speed, one row per parameter set, one panel per platform, every
+payload, closed loop (solid, circles; hollow = infeasible with the real battery) and the paper's
+Eqs. (3)-(9) (dashed, paper set), spline optimum marked (star), parameter-uncertainty band
+shaded. Figure 3: energy change against the calm baseline per platform and parameter set for
+every Experiment 3 scenario (closed loop). Wind plot: energy-optimal ground speed and the
+airspeed at the optimum vs along-track wind.
 """
 
 from __future__ import annotations
@@ -108,91 +109,85 @@ def _panels(n: int) -> tuple[plt.Figure, np.ndarray]:
     return fig, axes[0]
 
 
+SET_LABELS = {"paper": "paper parameter set", "realistic": "realistic parameter set"}
+
+
+def _sets(frame: pd.DataFrame) -> list[str]:
+    if "parameter_set" not in frame:
+        return ["paper"]
+    return [s for s in ("paper", "realistic") if s in set(frame["parameter_set"])]
+
+
+def _of_set(frame: pd.DataFrame, ps: str) -> pd.DataFrame:
+    return frame[frame["parameter_set"] == ps] if "parameter_set" in frame else frame
+
+
+def _figure2_panel(ax, sub: pd.DataFrame, t4: pd.DataFrame, platform: str, models) -> None:
+    for i, m in enumerate(sorted(sub["payload_kg"].unique())):
+        col = OKABE_ITO[i % len(OKABE_ITO)]
+        for model, ls in models:
+            c = sub[(sub["payload_kg"] == m) & (sub["model"] == model)].sort_values("speed_ms")
+            x, y = c["speed_ms"].to_numpy(float), c["energy_wh"].to_numpy(float)
+            lo, hi = (
+                c["energy_param_lo_wh"].to_numpy(float),
+                c["energy_param_hi_wh"].to_numpy(float),
+            )
+            if np.isfinite(lo).any():
+                ax.fill_between(x, lo, hi, color=col, alpha=0.18 if model == "sim" else 0.08, lw=0)
+            xs, ys = _spline(x, y)
+            ax.plot(xs, ys, ls=ls, color=col, lw=1.2, label=f"{m:g} kg" if model == "sim" else None)
+            if model == "sim":
+                feas = c["feasible"].to_numpy().astype(bool)
+                ax.plot(x[feas], y[feas], "o", ms=2.6, color=col)
+                ax.plot(x[~feas], y[~feas], "o", ms=3.2, mfc="white", mec=col, mew=0.8)
+            o = t4[(t4["platform"] == platform) & (t4["payload_kg"] == m) & (t4["model"] == model)]
+            vcol, ecol = ("v_opt_closed_loop_ms", "e_min_closed_loop_wh")
+            if model != "sim" or vcol not in o:
+                vcol, ecol = "v_opt_ms", "e_min_wh"
+            if len(o) and np.isfinite(o[vcol].iloc[0]):
+                ax.plot(o[vcol], o[ecol], "*", ms=7 if model == "sim" else 5, color=col,
+                        mec="black" if model == "sim" else col, mew=0.4, zorder=5)  # fmt: skip
+
+
 def figure2(
     ev: pd.DataFrame, t4: pd.DataFrame, stem: str | os.PathLike[str], dpi: int
 ) -> list[Path]:
-    """Figure 2 (see module docstring) from exp2 energy_vs_speed and table4 frames."""
+    """Figure 2 (module docstring): one row per parameter set, one panel per platform; the
+    paper's Eqs. (3)-(9) (dashed) in the paper-set row; closed-loop speeds beyond the grid
+    included; the optimum (star) over every closed-loop speed."""
     platforms = list(dict.fromkeys(ev["platform"]))
+    sets = _sets(ev)
     with plt.rc_context(STYLE):
-        fig, axes = _panels(len(platforms))
-        for ax, platform in zip(axes, platforms, strict=True):
-            sub = ev[ev["platform"] == platform]
-            for i, m in enumerate(sorted(sub["payload_kg"].unique())):
-                col = OKABE_ITO[i % len(OKABE_ITO)]
-                for model, ls in (("sim", "-"), ("paper", "--")):
-                    c = sub[(sub["payload_kg"] == m) & (sub["model"] == model)]
-                    c = c.sort_values("speed_ms")
-                    x, y = c["speed_ms"].to_numpy(), c["energy_wh"].to_numpy()
-                    lo, hi = c["energy_param_lo_wh"].to_numpy(), c["energy_param_hi_wh"].to_numpy()
-                    if np.isfinite(lo).any():
-                        ax.fill_between(
-                            x, lo, hi, color=col, alpha=0.18 if model == "sim" else 0.08, lw=0
-                        )
-                    xs, ys = _spline(x, y)
-                    ax.plot(
-                        xs,
-                        ys,
-                        ls=ls,
-                        color=col,
-                        lw=1.2,
-                        label=f"{m:g} kg" if model == "sim" else None,
-                    )
-                    if model == "sim":
-                        feas = c["feasible"].to_numpy().astype(bool)
-                        ax.plot(x[feas], y[feas], "o", ms=2.6, color=col)
-                        ax.plot(x[~feas], y[~feas], "o", ms=3.2, mfc="white", mec=col, mew=0.8)
-                    o = t4[
-                        (t4["platform"] == platform)
-                        & (t4["payload_kg"] == m)
-                        & (t4["model"] == model)
-                    ]
-                    if len(o) and np.isfinite(o["v_opt_ms"].iloc[0]):
-                        ax.plot(
-                            o["v_opt_ms"],
-                            o["e_min_wh"],
-                            "*",
-                            ms=7 if model == "sim" else 5,
-                            color=col,
-                            mec="black" if model == "sim" else col,
-                            mew=0.4,
-                            zorder=5,
-                        )
-            ax.set_title(PLATFORM_LABELS.get(platform, platform))
-            ax.set_xlabel("Cruise speed (m/s)")
-            _log_energy_axis(ax)
-            ax.legend(title="payload", loc="upper right", frameon=False, title_fontsize=7)
-        axes[0].set_ylabel("Mission energy (Wh)")
+        fig, axes = plt.subplots(
+            len(sets), len(platforms), figsize=(2.45 * len(platforms) + 0.4, 2.7 * len(sets)),
+            squeeze=False,
+        )  # fmt: skip
+        for row, ps in enumerate(sets):
+            e_ps, t_ps = _of_set(ev, ps), _of_set(t4, ps)
+            models = (("sim", "-"), ("paper", "--")) if ps == "paper" else (("sim", "-"),)
+            for ax, platform in zip(axes[row], platforms, strict=True):
+                _figure2_panel(ax, e_ps[e_ps["platform"] == platform], t_ps, platform, models)
+                ax.set_title(f"{PLATFORM_LABELS.get(platform, platform)}: {SET_LABELS[ps]}")
+                ax.set_xlabel("Cruise speed (m/s)")
+                _log_energy_axis(ax)
+                ax.legend(title="payload", loc="upper right", frameon=False, title_fontsize=7)
+            axes[row][0].set_ylabel("Mission energy (Wh)")
         handles = [
             plt.Line2D([], [], color="black", ls="-", label="closed loop (MuJoCo)"),
             plt.Line2D([], [], color="black", ls="--", label="paper Eqs. (3)-(9)"),
-            plt.Line2D(
-                [],
-                [],
-                color="black",
-                marker="o",
-                ls="",
-                mfc="white",
-                ms=3.5,
-                label="real battery runs out",
-            ),
+            plt.Line2D([], [], color="black", marker="o", ls="", mfc="white", ms=3.5,
+                       label="real battery runs out"),
             plt.Line2D([], [], color="black", marker="*", ls="", ms=7, label="optimum"),
-        ]
-        fig.legend(
-            handles=handles, loc="lower center", ncol=4, frameon=False, bbox_to_anchor=(0.5, -0.06)
-        )
-        fig.tight_layout()
+        ]  # fmt: skip
+        fig.legend(handles=handles, loc="lower center", ncol=4, frameon=False,
+                   bbox_to_anchor=(0.5, 0.0))  # fmt: skip
+        fig.tight_layout(rect=(0.0, 0.05, 1.0, 1.0))
         return save_figure(fig, stem, dpi)
 
 
-def figure3(
-    ev: pd.DataFrame, t3: pd.DataFrame, stem: str | os.PathLike[str], dpi: int
-) -> list[Path]:
-    """Figure 3: closed-loop energy vs speed per platform, every named scenario."""
-    sim = ev[ev["model"] == "sim"]
-    platforms = list(dict.fromkeys(sim["platform"]))
+def _scenario_style(sim: pd.DataFrame) -> tuple[str, dict, dict, dict]:
     scenarios = list(dict.fromkeys(sim["scenario"]))
     first = sim.drop_duplicates("scenario").set_index("scenario")
-    # the reference curve (black, solid): the first calm scenario, i.e. the baseline
     calm = first[(first["wind_along_ms"] == 0) & (first["wind_cross_ms"] == 0)]
     ref = calm.iloc[0] if len(calm) else first.iloc[0]
     base = str(ref.name)
@@ -201,64 +196,58 @@ def figure3(
         s: scenario_label({"scenario": s, **first.loc[s].to_dict()}, base_t, base_rh)
         for s in scenarios
     }
-    colours, styles = {}, {}
-    others = [s for s in scenarios if s != base]
-    colours[base], styles[base] = "black", "-"
     palette = [c for c in OKABE_ITO if c.lower() not in ("#000000", "black")]
-    for i, s in enumerate(others):
+    colours = {base: "black"}
+    styles = {base: "-"}
+    for i, s in enumerate(x for x in scenarios if x != base):
         colours[s] = palette[i % len(palette)]
         styles[s] = _DASHES[(i + 1) % len(_DASHES)]
+    return base, labels, colours, styles
+
+
+def figure3(
+    ev: pd.DataFrame, t3: pd.DataFrame, stem: str | os.PathLike[str], dpi: int
+) -> list[Path]:
+    """Figure 3: closed-loop energy change against the calm baseline (%) vs ground speed, per
+    platform (columns) and parameter set (rows); every named scenario; the baseline optimum as
+    a vertical line. Percent changes on a linear axis instead of nine curves on one log axis."""
+    sim = ev[ev["model"] == "sim"]
+    platforms = list(dict.fromkeys(sim["platform"]))
+    sets = _sets(sim)
+    base, labels, colours, styles = _scenario_style(sim)
     with plt.rc_context(STYLE):
-        fig, axes = _panels(len(platforms))
-        for ax, platform in zip(axes, platforms, strict=True):
-            sub = sim[sim["platform"] == platform]
-            m = sub["payload_kg"].iloc[0]
-            for s in scenarios:
-                c = sub[sub["scenario"] == s].sort_values("speed_ms")
-                x, y = c["speed_ms"].to_numpy(), c["energy_wh"].to_numpy()
-                xs, ys = _spline(x, y)
-                ax.plot(
-                    xs,
-                    ys,
-                    ls=styles[s],
-                    color=colours[s],
-                    lw=1.6 if s == base else 1.1,
-                    label=labels[s],
-                )
-                feas = c["feasible"].to_numpy().astype(bool)
-                ax.plot(x[~feas], y[~feas], "o", ms=3, mfc="white", mec=colours[s], mew=0.7)
-                o = t3[
-                    (t3["platform"] == platform) & (t3["scenario"] == s) & (t3["model"] == "sim")
-                ]
+        fig, axes = plt.subplots(
+            len(sets), len(platforms), figsize=(2.45 * len(platforms) + 0.4, 2.6 * len(sets)),
+            squeeze=False, sharex="col",
+        )  # fmt: skip
+        for row, ps in enumerate(sets):
+            s_ps = _of_set(sim, ps)
+            for ax, platform in zip(axes[row], platforms, strict=True):
+                sub = s_ps[s_ps["platform"] == platform]
+                m = sub["payload_kg"].iloc[0]
+                b = sub[sub["scenario"] == base].set_index("speed_ms")["energy_wh"]
+                for s in labels:
+                    c = sub[sub["scenario"] == s].sort_values("speed_ms")
+                    x = c["speed_ms"].to_numpy(float)
+                    y = 100.0 * (c["energy_wh"].to_numpy(float) / b.reindex(x).to_numpy() - 1.0)
+                    xs, ys = _spline(x, y)
+                    ax.plot(xs, ys, ls=styles[s], color=colours[s], lw=1.5 if s == base else 1.1,
+                            label=labels[s])  # fmt: skip
+                    feas = c["feasible"].to_numpy().astype(bool)
+                    ax.plot(x[~feas], y[~feas], "o", ms=3, mfc="white", mec=colours[s], mew=0.7)
+                o = _of_set(t3, ps)
+                o = o[(o["platform"] == platform) & (o["scenario"] == base) & (o["model"] == "sim")]
                 if len(o) and np.isfinite(o["v_opt_ms"].iloc[0]):
-                    ax.plot(
-                        o["v_opt_ms"],
-                        o["e_min_wh"],
-                        "*",
-                        ms=6,
-                        color=colours[s],
-                        mec="black",
-                        mew=0.3,
-                        zorder=5,
-                    )
-            ax.set_title(f"{PLATFORM_LABELS.get(platform, platform)}, {m:g} kg")
-            ax.set_xlabel("Cruise (ground) speed (m/s)")
-            _log_energy_axis(ax)
-        axes[0].set_ylabel("Mission energy (Wh)")
-        h, lab = axes[0].get_legend_handles_labels()
-        fig.legend(
-            h,
-            lab,
-            loc="lower center",
-            ncol=min(3, len(lab)),
-            frameon=False,
-            bbox_to_anchor=(0.5, 0.0),
-            handlelength=3.2,
-        )
-        # room below the panels for the legend (one row per 3 scenarios)
+                    ax.axvline(float(o["v_opt_ms"].iloc[0]), color="#777777", lw=0.7, ls=":")
+                ax.set_title(f"{PLATFORM_LABELS.get(platform, platform)} {m:g} kg, {ps} set")
+                ax.set_xlabel("Cruise (ground) speed (m/s)")
+            axes[row][0].set_ylabel("Energy change vs calm (%)")
+        h, lab = axes[0][0].get_legend_handles_labels()
         rows = -(-len(lab) // 3)
-        fig.set_figheight(2.9 + 0.17 * rows)
-        fig.tight_layout(rect=(0.0, 0.055 * rows, 1.0, 1.0))
+        fig.legend(h, lab, loc="lower center", ncol=min(3, len(lab)), frameon=False,
+                   bbox_to_anchor=(0.5, 0.0), handlelength=3.2)  # fmt: skip
+        fig.set_figheight(2.6 * len(sets) + 0.2 * rows)
+        fig.tight_layout(rect=(0.0, 0.05 * rows / len(sets), 1.0, 1.0))
         return save_figure(fig, stem, dpi)
 
 
@@ -269,13 +258,19 @@ def wind_optimal_figure(wind: pd.DataFrame, stem: str | os.PathLike[str], dpi: i
         fig, axes = plt.subplots(1, 2, figsize=(6.8, 2.9))
         for i, platform in enumerate(platforms):
             col = OKABE_ITO[i % len(OKABE_ITO)]
-            for model, ls, mk in (("sim", "-", "o"), ("paper", "--", "")):
+            series = [("sim", "realistic", "-", "o"), ("sim", "paper", ":", "s"),
+                      ("paper", "paper", "--", "")]  # fmt: skip
+            for model, ps, ls, mk in series:
                 c = wind[(wind["platform"] == platform) & (wind["model"] == model)]
+                if "parameter_set" in c:
+                    c = c[c["parameter_set"] == ps]
+                if c.empty:
+                    continue
                 c = c.sort_values("wind_along_ms")
                 m = c["payload_kg"].iloc[0]
                 lab = (
                     f"{PLATFORM_LABELS.get(platform, platform)} {m:g} kg"
-                    if model == "sim"
+                    if model == "sim" and ps == "realistic"
                     else None
                 )
                 axes[0].plot(
@@ -305,7 +300,10 @@ def wind_optimal_figure(wind: pd.DataFrame, stem: str | os.PathLike[str], dpi: i
         axes[0].legend(frameon=False, loc="lower right")
         handles = [
             plt.Line2D(
-                [], [], color="black", ls="-", marker="o", ms=3, label="closed loop (MuJoCo)"
+                [], [], color="black", ls="-", marker="o", ms=3, label="closed loop, realistic set"
+            ),
+            plt.Line2D(
+                [], [], color="black", ls=":", marker="s", ms=3, label="closed loop, paper set"
             ),
             plt.Line2D([], [], color="black", ls="--", label="paper Eqs. (3)-(9), wind"),
             plt.Line2D(

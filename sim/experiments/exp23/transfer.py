@@ -26,14 +26,20 @@ file, every transferred value with its source.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from sim.experiments.exp1.calibration import PHYSICS_VARIANTS, Calibration
 from sim.physics.constants import STANDARD_GRAVITY_MS2
 from sim.vehicle.spec import PlatformSpec
 
-__all__ = ["hover_reynolds", "realistic_document", "realistic_values"]
+__all__ = [
+    "hover_reynolds",
+    "realistic_document",
+    "realistic_paths",
+    "realistic_values",
+    "transfer_source",
+]
 
 _MU_AIR = 1.81e-5  # Pa s, dynamic viscosity of air at ~15-20 C
 _RHO = 1.2
@@ -121,6 +127,13 @@ def realistic_document(
             node = node.setdefault(p, {})
         node[parts[-1]] = {"value": value, "source": f"{source}: {why[key]}"}
     return doc
+
+
+def realistic_paths(
+    platform_dir: str, platforms: Sequence[str], variants: Sequence[str]
+) -> list[str]:
+    """The transferred platform files ``<dir>/<platform>_realistic_<variant>.yaml``."""
+    return [f"{platform_dir}/{p}_realistic_{v}.yaml" for p in platforms for v in variants]
 
 
 def transfer_source(variant_row: Mapping[str, Any], path: str) -> str:
