@@ -14,7 +14,7 @@ rodrigues2021data: >-
 abeywickrama2018: >-
   H. V. Abeywickrama, B. A. Jayawickrama, Y. He, E. Dutkiewicz, "Comprehensive energy consumption
   model for unmanned aerial vehicles, based on empirical studies of battery performance",
-  IEEE Access 6, 58383–58394 (2018), doi:10.1109/ACCESS.2018.2873040.
+  IEEE Access 6, 58383–58394 (2018), doi:10.1109/ACCESS.2018.2875040.
 koster2021snakemake: >-
   F. Mölder, K. P. Jablonski, B. Letcher, M. B. Hall, C. H. Tomkins-Tinch, V. Sochat, J. Forster,
   S. Lee, S. O. Twardziok, A. Kanitz, A. Wilm, M. Holtgrewe, S. Rahmann, S. Nahnsen, J. Köster,
@@ -38,6 +38,12 @@ dandrea2014: >-
 kirschstein2020: >-
   T. Kirschstein, "Comparison of energy demands of drone-based and ground-based parcel delivery
   services", Transportation Research Part D 78, 102209 (2020), doi:10.1016/j.trd.2019.102209.
+# Cited as given in issue 14 (profile multiplier 1 + 3 mu^2); the corrigendum itself could not be
+# read offline (sim/models/peers/README.md).
+kirschstein2022: >-
+  T. Kirschstein, "Corrigendum to 'Comparison of energy demands of drone-based and ground-based
+  parcel delivery services' [Transp. Res. Part D 78 (2020) 102209]", Transportation Research
+  Part D 111, 103457 (2022), doi:10.1016/j.trd.2022.103457.
 schuirmann1987: >-
   D. J. Schuirmann, "A comparison of the two one-sided tests procedure and the power approach for
   assessing the equivalence of average bioavailability", Journal of Pharmacokinetics and
