@@ -21,8 +21,12 @@ Conventions common to all models (our reading, stated once):
   (1.225 kg/m^3, ISA sea level, the value the publications assume).
 - Fits minimise the sum of squared energy errors in Wh over the training flights.
 
-References are listed in ``sim/analysis/README.md``. Where a published constant could not be
-checked against the original text offline, the docstring says "engineering reading".
+Provenance as data: every model's published equations and constants carry a status
+("confirmed from the original" / "confirmed from an implementation" / "unconfirmed") and a
+source (:class:`Provenance`, ``PeerModel.provenance()``); :func:`provenance_table` lists them
+all and :func:`peer_notes` gives one line per model for the report's peer table, marking
+unconfirmed items "as read, unconfirmed". The models, their sources and the MAPEs are described
+in ``sim/models/peers/README.md``.
 """
 
 from __future__ import annotations
@@ -33,7 +37,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from sim.models.peers.base import FlightFeatures, PeerModel, Vehicle
+from sim.models.peers.base import (
+    DEFAULT_PLATFORM,
+    STATUSES,
+    FlightFeatures,
+    PeerModel,
+    Provenance,
+    Vehicle,
+)
 from sim.models.peers.dandrea2014 import DAndrea2014
 from sim.models.peers.dorling2017 import Dorling2017
 from sim.models.peers.kirschstein2020 import Kirschstein2020
@@ -41,17 +52,22 @@ from sim.models.peers.liu2017 import Liu2017
 from sim.models.peers.stolaroff2018 import Stolaroff2018
 
 __all__ = [
+    "DEFAULT_PLATFORM",
     "PEER_MODELS",
+    "STATUSES",
     "DAndrea2014",
     "Dorling2017",
     "FlightFeatures",
     "Kirschstein2020",
     "Liu2017",
     "PeerModel",
+    "Provenance",
     "Stolaroff2018",
     "Vehicle",
     "cross_validate",
     "make_peer_models",
+    "peer_notes",
+    "provenance_table",
 ]
 
 PEER_MODELS: dict[str, type[PeerModel]] = {
@@ -59,9 +75,66 @@ PEER_MODELS: dict[str, type[PeerModel]] = {
 }
 
 
-def make_peer_models(vehicle: Vehicle | Mapping[str, Any] | None = None) -> dict[str, PeerModel]:
-    """One fresh, unfitted instance of every peer model, keyed by ``name``."""
+def make_peer_models(
+    vehicle: Vehicle | Mapping[str, Any] | str | None = None,
+) -> dict[str, PeerModel]:
+    """One fresh, unfitted instance of every peer model (published variant), keyed by ``name``.
+
+    ``vehicle``: a :class:`Vehicle`, a mapping of its fields, a platform name
+    (``sim/vehicle/platforms/<name>.yaml``) or None (:data:`DEFAULT_PLATFORM`).
+    """
+    if isinstance(vehicle, str):
+        vehicle = Vehicle.from_spec(vehicle)
     return {name: cls(vehicle) for name, cls in PEER_MODELS.items()}
+
+
+def provenance_table(models: Mapping[str, PeerModel] | None = None) -> pd.DataFrame:
+    """One row per published item of every model: ``model, reference, variant, item, value,
+    role, status, mark, source`` (``reference``: ``report/bibliography.yaml`` keys joined by
+    ``;``). ``models`` defaults to :func:`make_peer_models`."""
+    models = make_peer_models() if models is None else models
+    rows = [
+        {
+            "model": name,
+            "reference": ";".join(m.reference),
+            "variant": m.variant,
+            "item": it.item,
+            "value": it.value,
+            "role": it.role,
+            "status": it.status,
+            "mark": it.mark,
+            "source": it.source,
+        }
+        for name, m in models.items()
+        for it in m.provenance()
+    ]
+    return pd.DataFrame(rows)
+
+
+def peer_notes(models: Mapping[str, PeerModel] | None = None) -> pd.DataFrame:
+    """One row per model for the report's peer table: ``model, reference, variant, verdict,
+    note``. ``verdict`` is the weakest status of its items; ``note`` names the unconfirmed items
+    ("as read, unconfirmed") and the form's status. ``models`` defaults to
+    :func:`make_peer_models`."""
+    models = make_peer_models() if models is None else models
+    rows = []
+    for name, m in models.items():
+        items = m.provenance()
+        unconfirmed = [f"{it.item} = {it.value}" for it in items if it.mark]
+        eq_status = max((it.status for it in items if it.role == "equation"), key=STATUSES.index)
+        note = f"form {eq_status}"
+        if unconfirmed:
+            note += "; as read, unconfirmed: " + "; ".join(unconfirmed)
+        rows.append(
+            {
+                "model": name,
+                "reference": ";".join(m.reference),
+                "variant": m.variant,
+                "verdict": m.verdict(),
+                "note": note,
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def cross_validate(

@@ -1,4 +1,4 @@
-"""Shared pieces of the peer models: vehicle constants, per-flight features, the base class.
+"""Shared pieces of the peer models: vehicle constants, per-flight features, provenance, base class.
 
 Conventions common to all models are in the package docstring (:mod:`sim.models.peers`).
 """
@@ -21,11 +21,18 @@ from sim.physics.constants import STANDARD_GRAVITY_MS2 as G
 from sim.vehicle.spec import PlatformSpec, load_platform
 
 __all__ = [
+    "CONFIRMED_IMPLEMENTATION",
+    "CONFIRMED_ORIGINAL",
+    "DEFAULT_PLATFORM",
+    "STATUSES",
+    "UNCONFIRMED",
     "FlightFeatures",
     "PeerModel",
+    "Provenance",
     "Vehicle",
     "as_vehicle",
     "level_flight_forces",
+    "weakest_status",
 ]
 
 
@@ -37,9 +44,11 @@ class Vehicle:
     ``mass_kg`` take-off mass without payload incl. battery; ``battery_mass_kg`` (Dorling's ``m``
     includes the battery); ``rotor_radius_m`` per rotor; ``drag_coefficient * frontal_area_m2``
     the body drag area; Kirschstein's rotor terms: ``induced_power_factor`` (kappa),
-    ``blade_solidity`` (sigma), ``blade_drag_coefficient`` (Cd0), ``hover_tip_speed_ms`` (Omega R,
-    held constant), ``profile_mu_factor`` (K in ``1 + K mu^2``). :meth:`from_spec` takes every
-    number from a platform file (``sim/vehicle/platforms/<name>.yaml``).
+    ``blade_solidity`` (sigma), ``blade_drag_coefficient`` (Cd0) and ``thrust_coefficient``
+    (C_T, which sets the tip speed ``Omega R = sqrt(W / (C_T rho A))`` at each weight).
+    :meth:`from_spec` takes every number from a platform file
+    (``sim/vehicle/platforms/<name>.yaml``); the publications' own constants (efficiencies,
+    profile multipliers, fitted coefficients) belong to the model classes, not here.
     """
 
     mass_kg: float
@@ -51,8 +60,7 @@ class Vehicle:
     induced_power_factor: float
     blade_solidity: float
     blade_drag_coefficient: float
-    hover_tip_speed_ms: float
-    profile_mu_factor: float
+    thrust_coefficient: float
     air_density_kgm3: float = ISA_SEA_LEVEL_DENSITY_KGM3
 
     def __post_init__(self) -> None:
@@ -94,18 +102,11 @@ class Vehicle:
 
     @classmethod
     def from_spec(cls, spec: PlatformSpec | str) -> Vehicle:
-        """The peer-model constants of a platform (a spec or a platform name).
-
-        Mass, rotors, body drag, battery mass and the rotor terms are the platform file's;
-        the (constant) tip speed is the hover tip speed of the empty vehicle at ISA sea-level
-        density, ``Omega R = sqrt(T / (C_T rho A))`` with ``T = m g / n``.
-        """
+        """The peer-model constants of a platform (a spec or a platform name): mass, rotors,
+        body drag, battery mass and the rotor terms, all from the platform file."""
         if isinstance(spec, str):
             spec = load_platform(spec)
         rot = spec.rotor
-        thrust = spec.mass_kg * G / spec.n_rotors
-        rho = ISA_SEA_LEVEL_DENSITY_KGM3
-        tip = math.sqrt(thrust / (rot.thrust_coefficient * rho * spec.disc_area_per_rotor_m2))
         return cls(
             mass_kg=spec.mass_kg,
             n_rotors=spec.n_rotors,
@@ -116,13 +117,14 @@ class Vehicle:
             induced_power_factor=rot.induced_power_factor,
             blade_solidity=rot.solidity,
             blade_drag_coefficient=rot.blade_cd0,
-            hover_tip_speed_ms=tip,
-            profile_mu_factor=rot.profile_k,
+            thrust_coefficient=rot.thrust_coefficient,
         )
 
 
-#: Platform whose vehicle the peer models use when none is given (the validation vehicle).
-DEFAULT_PLATFORM = "m100"
+#: Platform whose vehicle the peer models use when none is given: the instrumented research M100
+#: that flew the Rodrigues et al. (2021) flights (3.71 kg without payload). Experiment 1 passes
+#: its own choice (``config.yaml: exp1.peers.platform``, default ``exp1.platform``).
+DEFAULT_PLATFORM = "m100_rodrigues"
 
 
 def as_vehicle(v: Vehicle | Mapping[str, Any] | None) -> Vehicle:
@@ -134,6 +136,54 @@ def as_vehicle(v: Vehicle | Mapping[str, Any] | None) -> Vehicle:
     if isinstance(v, Mapping):
         return Vehicle.from_mapping(v)
     raise TypeError(f"vehicle must be a Vehicle or a mapping, got {type(v).__name__}")
+
+
+# =========================================================================== provenance
+#: How a published item (an equation's form or a constant) was checked, strongest first.
+CONFIRMED_ORIGINAL = "confirmed from the original"
+CONFIRMED_IMPLEMENTATION = "confirmed from an implementation"
+UNCONFIRMED = "unconfirmed"
+STATUSES: tuple[str, ...] = (CONFIRMED_ORIGINAL, CONFIRMED_IMPLEMENTATION, UNCONFIRMED)
+#: What a constant does in Experiment 1: used as published, only the start value of a fitted
+#: parameter, or a property of the publication's test vehicle (used only by the tests).
+ROLES: tuple[str, ...] = ("fixed", "start value (fitted)", "their test vehicle", "equation")
+
+
+@dataclass(frozen=True)
+class Provenance:
+    """One published item of a peer model and where it was checked.
+
+    ``item`` names it (a symbol or an equation), ``value`` is the number or formula as
+    implemented, ``status`` one of :data:`STATUSES`, ``source`` where it was read (the original
+    with page/equation where known, else the implementation: repository and file), ``role``
+    one of :data:`ROLES`. :attr:`mark` is the report's mark for unconfirmed items.
+    """
+
+    item: str
+    value: str
+    status: str
+    source: str
+    role: str = "fixed"
+
+    def __post_init__(self) -> None:
+        if self.status not in STATUSES:
+            raise ValueError(f"Provenance.status must be one of {STATUSES}, got {self.status!r}")
+        if self.role not in ROLES:
+            raise ValueError(f"Provenance.role must be one of {ROLES}, got {self.role!r}")
+        if not self.item or not self.source:
+            raise ValueError("Provenance needs an item and a source")
+
+    @property
+    def mark(self) -> str:
+        """``"as read, unconfirmed"`` for an unconfirmed item, else ``""``."""
+        return "as read, unconfirmed" if self.status == UNCONFIRMED else ""
+
+
+def weakest_status(items: tuple[Provenance, ...]) -> str:
+    """The weakest status among ``items`` (:data:`STATUSES` order); raises if empty."""
+    if not items:
+        raise ValueError("no provenance items")
+    return max((it.status for it in items), key=STATUSES.index)
 
 
 # =========================================================================== features
@@ -313,12 +363,22 @@ def level_flight_forces(
 
 # =========================================================================== base class
 class PeerModel(ABC):
-    """Base class: published defaults in ``published``, current values in ``params``."""
+    """Base class: published defaults in ``published``, current values in ``params``.
+
+    Provenance, as data for the report's peer table: ``reference`` (keys of
+    ``report/bibliography.yaml``), ``variant`` (which form is implemented; ``"published"`` unless
+    a subclass offers others) and :meth:`provenance` (every published equation and constant the
+    implementation uses, each with its :class:`Provenance`).
+    """
 
     name: ClassVar[str]
     citation: ClassVar[str]
+    reference: ClassVar[tuple[str, ...]]
     published: ClassVar[dict[str, float]]
     free_parameters: ClassVar[tuple[str, ...]]
+    #: Provenance of the published form (subclasses with variants override :meth:`provenance`).
+    PROVENANCE: ClassVar[tuple[Provenance, ...]]
+    variant: str = "published"
 
     def __init__(self, vehicle: Vehicle | Mapping[str, Any] | None = None, **params: float) -> None:
         self.vehicle = as_vehicle(vehicle)
@@ -332,6 +392,15 @@ class PeerModel(ABC):
             **{k: float(v) for k, v in params.items()},
         }
         self.fitted = False
+
+    # -- provenance
+    def provenance(self) -> tuple[Provenance, ...]:
+        """Equations and constants of the implemented variant with where they were checked."""
+        return self.PROVENANCE
+
+    def verdict(self) -> str:
+        """The weakest status over :meth:`provenance` (a model is as strong as its weakest part)."""
+        return weakest_status(self.provenance())
 
     # -- to implement
     @abstractmethod
