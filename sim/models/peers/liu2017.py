@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from typing import Any, ClassVar
 
@@ -10,13 +9,21 @@ import numpy as np
 from scipy import optimize
 
 from sim.models.peers.base import (
+    CONFIRMED_IMPLEMENTATION,
+    CONFIRMED_ORIGINAL,
     FlightFeatures,
     G,
     PeerModel,
+    Provenance,
     Vehicle,
 )
 
 __all__ = ["Liu2017"]
+
+#: Bisection steps of the force balance (halves [0, pi/2] to below 1e-17 rad).
+_BISECTION_STEPS = 64
+_CPP = "C++ EnergyModel (get_alpha, get_P_*) in the public code index, file id 31320917625"
+_PY = "saychuwho/drone_trajectory controllers/drone_controller/energy_model.py"
 
 
 class Liu2017(PeerModel):
@@ -28,16 +35,18 @@ class Liu2017(PeerModel):
 
     - vertical flight / hover at climb rate ``v_z`` (negative in descent), ``T = W``:
       ``P = k1 T [v_z/2 + sqrt((v_z/2)^2 + T/k2^2)] + c2 T^(3/2)``
-    - horizontal flight at airspeed ``V`` with angle of attack ``alpha``:
+    - horizontal flight at airspeed ``V``: the angle of attack ``alpha`` of the rotor disc solves
+      the force balance ``tan(alpha) (W - c5 (V cos alpha)^2) = c4 V^2`` (:meth:`angle_of_attack`),
       ``T = sqrt((W - c5 (V cos alpha)^2)^2 + (c4 V^2)^2)``,
       ``P = (c1 + c2) T^(3/2) + c4 V^3`` with ``c1 = k1/k2`` (``c3 = c6 = 0``, as published)
     - ground idle: not modelled (0).
 
-    Published coefficients: ``k1 = 0.8554``, ``k2 = 0.3051 (kg/m)^0.5``, ``c2 = 0.3177
-    (m/kg)^0.5``, ``c4 = 0.0296 kg/m``, ``c5 = 0.0279 kg/m`` (and ``c1 = k1/k2 = 2.8037``); the
-    angle of attack ``alpha = 10 deg`` is the value used with these coefficients in later
-    routing work (engineering reading). The coefficients absorb the test air density and the
-    powertrain efficiency, so no ``rho`` or ``eta`` appears.
+    Published coefficients (IRIS+ fit): ``k1 = 0.8554``, ``k2 = 0.3051 (kg/m)^0.5``,
+    ``c2 = 0.3177 (m/kg)^0.5``, ``c4 = 0.0296 kg/m``, ``c5 = 0.0279 kg/m`` (``c1 = k1/k2 =
+    2.8037``). They absorb the test air density and the powertrain efficiency, so no ``rho`` or
+    ``eta`` appears. Read in two independent implementations, not in the paper
+    (:meth:`provenance`). The flight summary has no attitude, so ``alpha`` comes from the force
+    balance (the implementations' other option is the measured pitch).
 
     Which paper: Choi (2026) cites "Liu et al. 2017, Sensors 17:345" (route planning, which
     uses a model of this kind); we implement the ICUAS model because it is the published,
@@ -45,24 +54,66 @@ class Liu2017(PeerModel):
 
     Free parameters (fitted, bounded > 0, ``scipy.optimize.least_squares``): ``k1`` and ``c4``
     by default — the induced-power scale (which sets the hover coefficient ``k1/k2 + c2`` and
-    differs most between vehicles: rotor size) and the parasite coefficient. ``c2`` is nearly
-    collinear with ``k1`` in whole-flight energies (both multiply ``T^1.5``; only the climb term
-    separates them), and ``k2`` (climb inflow) and ``c5`` (lift from forward motion) are shape
-    constants the energies barely constrain, so they stay at the published values unless
-    ``free=`` includes them.
+    differs most between vehicles: rotor size) and the parasite coefficient (which also sets
+    ``alpha``). ``c2`` is nearly collinear with ``k1`` in whole-flight energies (both multiply
+    ``T^1.5``; only the climb term separates them), and ``k2`` (climb inflow) and ``c5`` (lift
+    from forward motion) are shape constants the energies barely constrain, so they stay at the
+    published values unless ``free=`` includes them.
     """
 
     name = "liu2017"
     citation = "Liu, Sengupta & Kurzhanskiy (2017), ICUAS, doi:10.1109/ICUAS.2017.7991310"
+    reference: ClassVar[tuple[str, ...]] = ("liu2017",)
     published: ClassVar[dict[str, float]] = {
         "k1": 0.8554,
         "k2": 0.3051,
         "c2": 0.3177,
         "c4": 0.0296,
         "c5": 0.0279,
-        "alpha_deg": 10.0,
     }
     free_parameters: ClassVar[tuple[str, ...]] = ("k1", "c4")
+    PROVENANCE: ClassVar[tuple[Provenance, ...]] = (
+        Provenance(
+            "scope",
+            "IRIS+ quadrotor; model from the helicopter literature",
+            CONFIRMED_ORIGINAL,
+            "abstract (synapsesocial.com record of doi:10.1109/ICUAS.2017.7991310)",
+            "equation",
+        ),
+        Provenance(
+            "vertical power",
+            "k1 T [v_z/2 + sqrt((v_z/2)^2 + T/k2^2)] + c2 T^1.5",
+            CONFIRMED_IMPLEMENTATION,
+            f"{_CPP}; {_PY}",
+            "equation",
+        ),
+        Provenance(
+            "horizontal power",
+            "(k1/k2 + c2) T^1.5 + c4 V^3, T = sqrt((W - c5 (V cos a)^2)^2 + (c4 V^2)^2)",
+            CONFIRMED_IMPLEMENTATION,
+            _CPP,
+            "equation",
+        ),
+        Provenance(
+            "angle of attack",
+            "tan a (W - c5 (V cos a)^2) = c4 V^2",
+            CONFIRMED_IMPLEMENTATION,
+            f"{_CPP} (get_alpha)",
+            "equation",
+        ),
+        Provenance(
+            "k1", "0.8554", CONFIRMED_IMPLEMENTATION, f"{_PY}; {_CPP}", "start value (fitted)"
+        ),
+        Provenance("k2", "0.3051 (kg/m)^0.5", CONFIRMED_IMPLEMENTATION, f"{_PY}; {_CPP}"),
+        Provenance("c2", "0.3177 (m/kg)^0.5", CONFIRMED_IMPLEMENTATION, f"{_PY}; {_CPP}"),
+        Provenance(
+            "c4", "0.0296 kg/m", CONFIRMED_IMPLEMENTATION, f"{_PY}; {_CPP}", "start value (fitted)"
+        ),
+        Provenance("c5", "0.0279 kg/m", CONFIRMED_IMPLEMENTATION, f"{_PY}; {_CPP}"),
+        Provenance(
+            "c3, c6", "0 (assumed in the paper)", CONFIRMED_IMPLEMENTATION, f"{_PY}; {_CPP}"
+        ),
+    )
 
     def __init__(
         self,
@@ -72,11 +123,11 @@ class Liu2017(PeerModel):
     ) -> None:
         super().__init__(vehicle, **params)
         if free is not None:
-            bad = sorted(set(free) - {"k1", "k2", "c2", "c4", "c5"})
+            bad = sorted(set(free) - set(self.published))
             if bad or not free:
                 raise ValueError(
                     f"liu2017: free parameters must be a non-empty subset of "
-                    f"k1, k2, c2, c4, c5; got {free}"
+                    f"{', '.join(self.published)}; got {free}"
                 )
             self.free_parameters = tuple(free)
 
@@ -88,9 +139,35 @@ class Liu2017(PeerModel):
         )
 
     @staticmethod
-    def forward_power_w(w: np.ndarray, v: np.ndarray, p: Mapping[str, float]) -> np.ndarray:
+    def angle_of_attack(w: np.ndarray, v: np.ndarray, c4: float, c5: float) -> np.ndarray:
+        """Disc angle of attack (rad) from ``tan(a) (W - c5 (V cos a)^2) = c4 V^2``.
+
+        Solved by bisection on ``[0, pi/2]`` of ``g(a) = W sin a - c5 V^2 sin a cos^2 a -
+        c4 V^2 cos a`` (the balance times ``cos a``): ``g(0) = -c4 V^2 <= 0`` and
+        ``g(pi/2) = W > 0``, so a root is bracketed (the smallest one where there are several).
+        """
+        w, v = np.broadcast_arrays(np.asarray(w, float), np.asarray(v, float))
+        if np.any(w <= 0):
+            raise ValueError("liu2017.angle_of_attack: weight must be positive")
+        v2 = v * v
+
+        def g(a: np.ndarray) -> np.ndarray:
+            s, c = np.sin(a), np.cos(a)
+            return w * s - c5 * v2 * s * c * c - c4 * v2 * c
+
+        lo = np.zeros_like(w)
+        hi = np.full_like(w, np.pi / 2)
+        for _ in range(_BISECTION_STEPS):
+            mid = 0.5 * (lo + hi)
+            neg = g(mid) < 0
+            lo = np.where(neg, mid, lo)
+            hi = np.where(neg, hi, mid)
+        return 0.5 * (lo + hi)
+
+    @classmethod
+    def forward_power_w(cls, w: np.ndarray, v: np.ndarray, p: Mapping[str, float]) -> np.ndarray:
         """``(c1 + c2) T^1.5 + c4 V^3`` with ``T = sqrt((W - c5 (V cos a)^2)^2 + (c4 V^2)^2)``."""
-        ca = math.cos(math.radians(p["alpha_deg"]))
+        ca = np.cos(cls.angle_of_attack(w, v, p["c4"], p["c5"]))
         t = np.sqrt((w - p["c5"] * (v * ca) ** 2) ** 2 + (p["c4"] * v**2) ** 2)
         return (p["k1"] / p["k2"] + p["c2"]) * t**1.5 + p["c4"] * v**3
 
