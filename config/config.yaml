@@ -124,6 +124,9 @@ exp1:
       cda_factor: [0.1, 10.0]
       payload_cda_m2_per_kg: [0.0, 0.5]
     x0: {extra_mass_kg: 1.0, rotor_factor: 1.0, cda_factor: 1.5, payload_cda_m2_per_kg: 0.02}
+  # Peer models (sim/models/peers): the platform file their vehicle constants (mass, rotors,
+  # drag area) come from; null = exp1.platform. The flown vehicle is m100_rodrigues.
+  peers: {platform: null}
   stats:
     tost_margin_pct: 5.0           # equivalence margin: +-5 % of the mean real energy
     n_boot: 2000

@@ -12,6 +12,7 @@ EXP1_BATCHES = list(range(int(config["exp1"]["batches_per_fold"])))
 # The library is an input too, so that editing it reruns the experiment (Snakemake's code
 # trigger only sees the script file itself).
 EXP1_CODE = sorted(str(p) for p in Path("sim/experiments/exp1").glob("*.py"))
+PEERS_CODE = sorted(str(p) for p in Path("sim/models/peers").glob("*.py"))
 
 
 rule exp1_folds:
@@ -81,6 +82,7 @@ rule exp1_aggregate:
         folds=rules.exp1_folds.output.folds,
         floor=rules.empirical_floor.output.json,
         code=EXP1_CODE,
+        peers_code=PEERS_CODE,
         fits=expand(f"{EXP1_RES}/fit_{{fold}}.csv", fold=EXP1_FOLDS),
         sims=expand(
             f"{EXP1_RES}/sim_{{fold}}_{{batch}}.csv", fold=EXP1_FOLDS, batch=EXP1_BATCHES

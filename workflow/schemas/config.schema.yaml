@@ -468,6 +468,19 @@ properties:
                 description: Start value of the package drag area per kg (m^2/kg).
             description: Start values of the fitted parameters.
         description: Calibration fit on the training folds (sim.experiments.exp1.calibration).
+      peers:
+        type: object
+        additionalProperties: false
+        properties:
+          platform:
+            oneOf:
+            - type: 'null'
+            - type: string
+              minLength: 1
+            description: Platform file (sim/vehicle/platforms/<name>.yaml) of the peer models'
+              vehicle constants; null = exp1.platform.
+        description: Peer models of the comparison (sim/models/peers); optional, default
+          {platform = exp1.platform}.
       stats:
         type: object
         additionalProperties: false

@@ -23,6 +23,9 @@ def main(smk) -> None:
     fits = pd.concat([pd.read_csv(p) for p in smk.input.fits], ignore_index=True)
     with open(smk.input.floor) as fh:
         floor = json.load(fh)
+    # the peers' vehicle: exp1.peers.platform, null or absent = exp1.platform
+    peer_platform = (cfg.get("peers") or {}).get("platform") or cfg["platform"]
+    logging.info("peer models: vehicle constants of platform %s", peer_platform)
     out = aggregate(
         summary,
         folds,
@@ -30,7 +33,7 @@ def main(smk) -> None:
         fits,
         floor,
         cfg,
-        Vehicle.from_spec(cfg["platform"]),
+        Vehicle.from_spec(peer_platform),
     )
     for name in ("validation", "table2", "fit_parameters", "peer_models", "peer_parameters"):
         write_csv_atomic(out[name], getattr(smk.output, name))
