@@ -31,8 +31,8 @@ _NOTES = (
 
 class DAndrea2014(PeerModel):
     """D'Andrea (2014), "Guest editorial: Can drones deliver?", IEEE Trans. Autom. Sci. Eng.
-    11(3):647-648, doi:10.1109/TASE.2014.2326952, popularised as "The astonishing economics of
-    drone delivery" (IEEE Spectrum, 2014).
+    11(3):647-648, doi:10.1109/TASE.2014.2326952 (venue confirmed from an implementation and a
+    reference list; not IEEE Spectrum).
 
     Energy per distance, in the published units (kWh/km, kg, kW, km/h):
     ``e = (m_p + m_v) / (370 eta r) + p / u``, with ``370 ~ 3600 / g`` (kWh/km per kg of weight
