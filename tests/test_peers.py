@@ -481,3 +481,20 @@ def test_variant_provenance_differs() -> None:
     assert Dorling2017(VEH, variant="linear").provenance() != Dorling2017(VEH).provenance()
     with pytest.raises(ValueError, match="variant"):
         Stolaroff2018(VEH, variant="sqrt")
+
+
+def test_report_peer_sources_table() -> None:
+    from sim.reporting.sections.exp1_validation import peer_sources_table
+
+    class Ctx:  # the one BuildContext method the builder uses
+        def table(
+            self, label: str, caption: str, columns: list, rows: list, notes: str = ""
+        ) -> tuple:
+            return label, [c.key for c in columns], rows
+
+    label, cols, rows = peer_sources_table(Ctx())
+    assert label == "tab:exp1-peer-sources" and cols == ["model", "variant", "verdict", "note"]
+    by_model = {r["model"]: r for r in rows}
+    assert len(by_model) == len(PEER_MODELS)
+    assert "as read, unconfirmed" in by_model["D'Andrea 2014"]["note"]
+    assert by_model["Kirschstein 2020"]["verdict"] == "unconfirmed"

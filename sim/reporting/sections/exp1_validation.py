@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from sim.models.peers import peer_notes
 from sim.reporting.formatting import (
     MISSING,
     Column,
@@ -198,6 +199,35 @@ def _peer_table(ctx: BuildContext, peers: pd.DataFrame) -> dict[str, Any]:
         "mape_floor": mape_floor,
         "n_better": n_better,
     }
+
+
+def peer_sources_table(ctx: BuildContext) -> Any:
+    """Table of the peers' provenance (:func:`sim.models.peers.peer_notes`): per model the
+    implemented variant, the verdict (weakest status of its equations and constants) and the
+    items marked "as read, unconfirmed". Data from the peer modules, not from results."""
+    rows = [
+        {
+            "model": PEER_NAMES.get(str(r["model"]), str(r["model"])),
+            "variant": r["variant"],
+            "verdict": r["verdict"],
+            "note": r["note"],
+        }
+        for _, r in peer_notes().iterrows()
+    ]
+    return ctx.table(
+        "tab:exp1-peer-sources",
+        "Where the peer models' equations and constants were checked. None of the originals "
+        "could be read in full offline; 'confirmed from an implementation' means read in public "
+        "code that reproduces the publication (sources in sim/models/peers/README.md).",
+        [
+            Column("model", "Model", numeric=False),
+            Column("variant", "Variant", numeric=False),
+            Column("verdict", "Verdict", numeric=False),
+            Column("note", "Notes", numeric=False),
+        ],
+        rows,
+        notes="Verdict: the weakest status among the model's equations and constants.",
+    )
 
 
 def _residual_trends(flights: pd.DataFrame) -> dict[str, Any]:
