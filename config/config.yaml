@@ -153,6 +153,9 @@ exp1:
   # reserve; a second prediction with this avionics load (the calibration's prior mean, without
   # the instrumented vehicle's logging kit) beside the calibrated one.
   manufacturer: {reserve: 0.1, avionics_w: 20.0}
+  # Peer models (sim/models/peers): the platform file their vehicle constants (mass, rotors,
+  # drag area) come from; null = exp1.platform. The flown vehicle is m100_rodrigues.
+  peers: {platform: null}
   stats:
     tost_margin_pct: 5.0           # equivalence margin: +-5 % of the mean real energy
     n_boot: 2000

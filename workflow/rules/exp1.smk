@@ -13,6 +13,7 @@ EXP1_MODES = list(config["exp1"]["modes"])
 # The library is an input too, so that editing it reruns the experiment (Snakemake's code
 # trigger only sees the script file itself).
 EXP1_CODE = sorted(str(p) for p in Path("sim/experiments/exp1").glob("*.py"))
+PEERS_CODE = sorted(str(p) for p in Path("sim/models/peers").glob("*.py"))
 
 
 rule exp1_folds:
@@ -89,6 +90,7 @@ rule exp1_aggregate:
         floor=rules.empirical_floor.output.json,
         paper_values="workflow/resources/paper_values.yaml",
         code=EXP1_CODE,
+        peers_code=PEERS_CODE,
         fits=expand(f"{EXP1_RES}/fit_{{fold}}.csv", fold=EXP1_FOLDS),
         sims=expand(
             f"{EXP1_RES}/sim_{{mode}}_{{fold}}_{{batch}}.csv",

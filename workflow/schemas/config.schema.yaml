@@ -541,6 +541,19 @@ properties:
                 description: Steady cruise samples have a climb rate below this in magnitude (m/s).
             description: Which cruise samples are steady (their tilt is compared).
         description: Calibration fit on the training folds (sim.experiments.exp1.calibration).
+      peers:
+        type: object
+        additionalProperties: false
+        properties:
+          platform:
+            oneOf:
+            - type: 'null'
+            - type: string
+              minLength: 1
+            description: Platform file (sim/vehicle/platforms/<name>.yaml) of the peer models'
+              vehicle constants; null = exp1.platform.
+        description: Peer models of the comparison (sim/models/peers); optional, default
+          {platform = exp1.platform}.
       stats:
         type: object
         additionalProperties: false

@@ -38,8 +38,11 @@ def main(smk) -> None:
         floor = json.load(fh)
     with open(smk.input.paper_values, encoding="utf-8") as fh:
         paper_t2 = {str(k): float(v["mape_pct"]) for k, v in yaml.safe_load(fh)["table2"].items()}
+    # the peers' vehicle: exp1.peers.platform, null or absent = exp1.platform
+    peer_platform = (cfg.get("peers") or {}).get("platform") or cfg["platform"]
+    logging.info("peer models: vehicle constants of platform %s", peer_platform)
     out = aggregate(
-        summary, folds, sims, fits, floor, cfg, Vehicle.from_spec(cfg["platform"]), paper_t2,
+        summary, folds, sims, fits, floor, cfg, Vehicle.from_spec(peer_platform), paper_t2,
         tuple(cfg["modes"]),
     )  # fmt: skip
     for name in OUTPUTS:
