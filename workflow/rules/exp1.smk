@@ -142,6 +142,32 @@ rule exp1_sensitivity:
         "../scripts/exp1_sensitivity.py"
 
 
+rule exp1_paper_set:
+    input:
+        summary=rules.prepare_flights.output.summary,
+        samples=rules.prepare_flights.output.samples,
+        validation=rules.exp1_aggregate.output.validation,
+        validation_planning=rules.exp1_aggregate.output.validation_planning,
+        fit_parameters=rules.exp1_aggregate.output.fit_parameters,
+        paper_values="workflow/resources/paper_values.yaml",
+        code=EXP1_CODE,
+    output:
+        table2=f"{EXP1}/table2_paper_set.csv",
+        flights=f"{EXP1}/paper_set_flights.csv",
+        counts=f"{EXP1}/paper_set_counts.csv",
+    params:
+        exp1=config["exp1"],
+        phases=config["data"]["phases"],
+    log:
+        f"{LOGS}/exp1/exp1_paper_set.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp1_paper_set.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp1_paper_set.py"
+
+
 rule exp1_manufacturer:
     input:
         fit_parameters=rules.exp1_aggregate.output.fit_parameters,
@@ -208,5 +234,6 @@ rule exp1:
         rules.exp1_aggregate.output,
         rules.exp1_sensitivity.output,
         rules.exp1_manufacturer.output,
+        rules.exp1_paper_set.output,
         rules.exp1_figures.output,
         rules.exp1_calibrated_platform.output,

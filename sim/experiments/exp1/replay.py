@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import zlib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -45,6 +46,7 @@ __all__ = [
     "ReplayParams",
     "build_plan",
     "build_replay",
+    "flight_environment",
     "flight_route",
     "flight_seed",
     "logged_timing",
@@ -198,7 +200,11 @@ def _dur(row: dict[str, Any], col: str) -> float:
     return v if math.isfinite(v) else 0.0
 
 
-def _environment(samples: pd.DataFrame, row: dict[str, Any], p: ReplayParams, wind: bool):
+def flight_environment(
+    samples: pd.DataFrame, row: Mapping[str, Any], p: ReplayParams, wind: bool
+) -> Environment:
+    """The flight's environment: climatological temperature at its date and local time, the
+    mean measured wind (calm if not ``wind``) and the site elevation of its ground phases."""
     ph = samples["phase"].astype(str).to_numpy()
     site = samples["alt_m"].to_numpy(float)[(ph == "ground") | (ph == "idle")]
     w = (float(row["wind_east_ms"]), float(row["wind_north_ms"]), 0.0) if wind else (0.0,) * 3
@@ -239,7 +245,7 @@ def _make(samples, row, p, route, timing, base_seed, mode, wind) -> FlightReplay
         flight=flight,
         payload_kg=float(row["payload_g"]) / 1000.0,
         mission=mission,
-        environment=_environment(samples, row, p, wind),
+        environment=flight_environment(samples, row, p, wind),
         seed=flight_seed(flight, base_seed),
         ground_s=timing.ground_s,
         idle_s=timing.idle_s,

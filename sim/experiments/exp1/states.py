@@ -34,7 +34,8 @@ from sim.vehicle.spec import PlatformSpec
 
 __all__ = ["AIRBORNE", "measured_states", "state_model"]
 
-AIRBORNE: tuple[str, ...] = ("takeoff", "hover_start", "cruise", "hover_end", "landing")
+# "hover": the whole airborne part of the hover-only flights (sim.experiments.exp1.paper_set)
+AIRBORNE: tuple[str, ...] = ("takeoff", "hover_start", "cruise", "hover_end", "landing", "hover")
 _VEL = ("vel_east_ms", "vel_north_ms", "vel_up_ms")
 _QUAT = ("qx", "qy", "qz", "qw")
 
