@@ -192,7 +192,21 @@ exp2:
   parameter_sets: [paper, realistic]
   # How the M100's blade profile drag transfers to other rotors: Cd0 ~ Re^-n (0.2: turbulent
   # skin friction; sim.experiments.exp23.transfer).
-  transfer: {reynolds_exponent: 0.2}
+  # Airframe drag area of the realistic set: C_d A ~ m^(2/3) (geometric similarity) from an
+  # anchor: measured = the bare airframe of the 3DR Iris+ (rotors not running, 0 deg pitch,
+  # 6.1 m/s) in NASA's 7x10 ft tunnel, Russell et al. 2016 Fig. 30 (0.23 ft^2; seen only in a
+  # third-party digitisation, +-15 %, /work/notes/drag_data.md -> SOURCES.md); the Solo and the
+  # Phantom 3 measure 0.021 and 0.020 m^2. m100 = the M100's fitted C_d A at its mass. The
+  # other anchor is one more member of the model-form band.
+  transfer:
+    reynolds_exponent: 0.2
+    drag_area:
+      anchor: measured
+      exponent: 0.6667
+      measured:
+        cda_m2: 0.0214
+        mass_kg: 1.27
+        source: "3DR Iris+ bare airframe, NASA Ames 7x10 ft tunnel (Russell, Jung, Willink & Glasner 2016, Fig. 30, third-party digitisation)"
   # Closed-loop speeds above the grid (rule exp2_beyond), up to this fraction of each platform's
   # maximum level airspeed and at most max_ms, so that every optimum we report is interior.
   speeds_beyond: {step_ms: 2.0, fraction_of_max: 0.9, max_ms: 40.0}

@@ -10,8 +10,19 @@ import yaml
 from sim.experiments.exp1.calibration import Calibration, figure_of_merit
 from sim.experiments.exp23.points import Point, Scenario
 from sim.experiments.exp23.run import beyond_points, spec_for
-from sim.experiments.exp23.transfer import hover_reynolds, realistic_document, realistic_values
+from sim.experiments.exp23.transfer import (
+    DragAnchor,
+    drag_area_m2,
+    hover_reynolds,
+    model_form_members,
+    realistic_document,
+    realistic_values,
+)
 from sim.vehicle.spec import load_platform
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CFG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+ANCHOR = DragAnchor.from_config(CFG["exp2"]["transfer"]["drag_area"])
 
 REF = load_platform("m100_rodrigues")
 CAL = Calibration(rotor_factor=1.04, rotor_drag_coefficient=1.0, drag_area_m2=0.044,
@@ -21,7 +32,7 @@ CAL = Calibration(rotor_factor=1.04, rotor_drag_coefficient=1.0, drag_area_m2=0.
 
 def test_transfer_rules() -> None:
     iris = load_platform("iris")
-    v = realistic_values(iris, REF, CAL, 0.2)
+    v = realistic_values(iris, REF, CAL, 0.2, ANCHOR)
     assert v["rotor.induced_power_factor"] == pytest.approx(REF.rotor.induced_power_factor * 1.04)
     # profile drag scales with the Reynolds number: the Iris's smaller, slower blades get more
     ratio = (hover_reynolds(iris) / hover_reynolds(REF, 0.25)) ** -0.2
@@ -29,9 +40,12 @@ def test_transfer_rules() -> None:
     assert ratio > 1.0
     assert v["rotor.rotor_drag_coefficient"] == 1.0
     assert v["rotor.induced_mu_slope"] == 2.2 and v["rotor.wake_interference"] == 0.0
-    # drag: the M100's C_d per frontal area on the Iris's frontal area
-    assert v["drag_coefficient"] * iris.frontal_area_m2 == pytest.approx(0.044 / 0.07 * 0.09)
-    wake = realistic_values(iris, REF, Calibration(drag_area_m2=0.05, interference=0.6), 0.2)
+    # drag: the measured anchor scaled by (m / m0)^(2/3)
+    want = ANCHOR.measured_cda_m2 * (iris.mass_kg / ANCHOR.measured_mass_kg) ** ANCHOR.exponent
+    assert v["drag_coefficient"] * iris.frontal_area_m2 == pytest.approx(want)
+    wake = realistic_values(
+        iris, REF, Calibration(drag_area_m2=0.05, interference=0.6), 0.2, ANCHOR
+    )
     assert wake["rotor.wake_interference"] == 0.6 and wake["rotor.induced_mu_slope"] == 0.0
 
 
@@ -41,6 +55,7 @@ def test_realistic_file_loads_and_keeps_the_rest(tmp_path: pathlib.Path) -> None
         REF,
         CAL,
         0.2,
+        ANCHOR,
         "unit test",
         "octocopter_realistic_advance_ratio",
     )
@@ -76,3 +91,25 @@ def test_beyond_points_stop_below_the_platform_limit() -> None:
     assert speeds == [18.0 + 2 * k for k in range(len(speeds))]
     assert max(speeds) <= 0.9 * v_max < max(speeds) + 2.0
     assert all(p.parameter_set == "paper" for p in pts)
+
+
+def test_drag_area_scaling_closed_forms() -> None:
+    """C_d A = A0 (m / m0)^n: the anchor's own mass returns A0, eight times the mass four times
+    A0 at n = 2/3, and the m100 anchor starts from the fitted value at the M100's mass."""
+    a = DragAnchor("measured", 2.0 / 3.0, 0.02, 1.5, "test")
+    same = load_platform("iris")
+    from dataclasses import replace
+
+    assert drag_area_m2(replace(same, mass_kg=1.5), REF, CAL, a)[0] == pytest.approx(0.02)
+    assert drag_area_m2(replace(same, mass_kg=12.0), REF, CAL, a)[0] == pytest.approx(0.08)
+    m = a.other()
+    assert m.anchor == "m100" and m.other() == a
+    assert drag_area_m2(replace(same, mass_kg=REF.mass_kg), REF, CAL, m)[0] == pytest.approx(0.044)
+    _, why = drag_area_m2(same, REF, CAL, a)
+    assert "test" in why and "geometric similarity" in why
+    with pytest.raises(ValueError, match="anchor must be"):
+        DragAnchor.from_config({**CFG["exp2"]["transfer"]["drag_area"], "anchor": "guess"})
+
+
+def test_model_form_members_add_the_other_anchor() -> None:
+    assert model_form_members(["wake", "none"], "wake") == ["wake", "none", "wake_altdrag"]

@@ -14,7 +14,7 @@ ENV = "../../envs/pipeline.yaml"
 # Realistic parameter sets (rule transfer_platforms, workflow/rules/transfer.smk): one platform
 # file per platform of Experiments 2-3 and physics variant of Experiment 1; the closed-loop
 # batches of the realistic set use the primary variant (exp1.fit.physics).
-from sim.experiments.exp23.transfer import realistic_paths
+from sim.experiments.exp23.transfer import model_form_members, realistic_paths
 
 PLATFORM_RES = f"{RESOURCES}/platforms"
 REALISTIC = {"dir": PLATFORM_RES, "variant": config["exp1"]["fit"]["physics"]}
@@ -22,6 +22,6 @@ EXP23_PLATFORMS = sorted(
     {c["platform"] for c in config["exp2"]["cases"]} | {c["platform"] for c in config["exp3"]["cases"]}
 )
 REALISTIC_FILES = realistic_paths(PLATFORM_RES, EXP23_PLATFORMS, [REALISTIC["variant"]])
-REALISTIC_VARIANT_FILES = realistic_paths(
-    PLATFORM_RES, EXP23_PLATFORMS, config["exp1"]["fit"]["variants"]
-)
+# the model-form members: every physics variant, and the primary one with the other drag anchor
+FORM_MEMBERS = model_form_members(config["exp1"]["fit"]["variants"], REALISTIC["variant"])
+REALISTIC_VARIANT_FILES = realistic_paths(PLATFORM_RES, EXP23_PLATFORMS, FORM_MEMBERS)

@@ -85,7 +85,7 @@ rule exp2_extended:
     params:
         cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "extended", "parameter_sets")},
         realistic=REALISTIC,
-        variants=config["exp1"]["fit"]["variants"],
+        variants=FORM_MEMBERS,
     log:
         f"{LOGS}/exp2/exp2_extended.log",
     benchmark:

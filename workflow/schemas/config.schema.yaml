@@ -614,13 +614,36 @@ properties:
       transfer:
         type: object
         additionalProperties: false
-        required: [reynolds_exponent]
+        required: [reynolds_exponent, drag_area]
         properties:
           reynolds_exponent:
             type: number
             minimum: 0
             maximum: 1
             description: n in Cd0 ~ Re^-n for the blade profile drag of other rotors.
+          drag_area:
+            type: object
+            additionalProperties: false
+            required: [anchor, exponent, measured]
+            description: Airframe drag area of the realistic set, C_d A = A0 (m / m0)^exponent from an anchor.
+            properties:
+              anchor:
+                enum: [measured, m100]
+                description: measured = the wind-tunnel airframe below; m100 = the M100's fitted C_d A at its mass.
+              exponent:
+                type: number
+                minimum: 0
+                maximum: 1
+                description: Mass exponent of the drag area (2/3 = geometric similarity).
+              measured:
+                type: object
+                additionalProperties: false
+                required: [cda_m2, mass_kg, source]
+                description: The measured anchor (drag area, the vehicle's mass, its source).
+                properties:
+                  cda_m2: {type: number, exclusiveMinimum: 0, description: Measured airframe C_d A (m^2).}
+                  mass_kg: {type: number, exclusiveMinimum: 0, description: Mass of the measured vehicle (kg).}
+                  source: {type: string, minLength: 1, description: Where the measurement comes from.}
         description: How the M100 calibration transfers to other platforms (sim.experiments.exp23.transfer).
       speeds_beyond:
         type: object

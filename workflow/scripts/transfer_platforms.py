@@ -13,7 +13,12 @@ import pandas as pd
 import yaml
 
 from sim.experiments.exp1.io import calibration_from_row
-from sim.experiments.exp23.transfer import realistic_document, transfer_source
+from sim.experiments.exp23.transfer import (
+    ALT_DRAG,
+    DragAnchor,
+    realistic_document,
+    transfer_source,
+)
 from sim.io import atomic_path, log_to_file
 from sim.vehicle.spec import load_platform
 
@@ -24,13 +29,16 @@ def main(smk) -> None:
     variants = pd.read_csv(smk.input.variants).set_index("variant", drop=False)
     reference = load_platform(smk.params.reference)
     n = float(smk.params.transfer["reynolds_exponent"])
+    primary = DragAnchor.from_config(smk.params.transfer["drag_area"])
     for out in smk.output:
         path = Path(out)
         platform, variant = path.stem.split("_realistic_")
-        row = variants.loc[variant]
+        # <variant>_altdrag: the model-form member with the other drag-area anchor
+        alt = variant.endswith(ALT_DRAG)
+        row = variants.loc[variant.removesuffix(ALT_DRAG)]
         cal = calibration_from_row(row)
         doc = realistic_document(
-            load_platform(platform), reference, cal, n,
+            load_platform(platform), reference, cal, n, primary.other() if alt else primary,
             transfer_source(row, smk.input.variants), path.stem,
         )  # fmt: skip
         with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8") as fh:

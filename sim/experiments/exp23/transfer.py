@@ -15,8 +15,13 @@ scaled the way the physics says it scales:
 - **rotor drag** c (H = c T mu) and the **speed-shape parameter** (wake-interference strength or
   advance-ratio slope of kappa): dimensionless, so transferred as they are (the rotor layout of
   each platform sets where the wakes meet);
-- **body drag area**: the M100's fitted C_d A per frontal area (its ``frontal_area_m2``) times the
-  platform's frontal area (the paper's areas);
+- **body drag area** (airframe, rotors not counted: rotor drag is its own term): geometric
+  similarity, C_d A ~ m^(2/3) (area ~ length^2, mass ~ length^3), from an *anchor*
+  (``exp2.transfer.drag_area``): ``measured`` = the bare airframe of the 3DR Iris+ in NASA's wind
+  tunnel (Russell et al. 2016), or ``m100`` = the M100's fitted C_d A at its mass. The
+  frontal areas of the paper's files are not used: they make the 1.4 kg Iris (0.09 m^2) larger
+  than the M100 (0.07 m^2). The other anchor is flown as one more model-form member
+  (:func:`model_form_members`);
 - everything else (mass, motors, battery, avionics) stays the platform's own.
 
 :func:`realistic_document` writes the result as a platform file that ``extends`` the paper-set
@@ -27,6 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
 from typing import Any
 
 from sim.experiments.exp1.calibration import PHYSICS_VARIANTS, Calibration
@@ -34,7 +40,11 @@ from sim.physics.constants import STANDARD_GRAVITY_MS2
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
+    "ALT_DRAG",
+    "DragAnchor",
+    "drag_area_m2",
     "hover_reynolds",
+    "model_form_members",
     "realistic_document",
     "realistic_paths",
     "realistic_values",
@@ -43,6 +53,63 @@ __all__ = [
 
 _MU_AIR = 1.81e-5  # Pa s, dynamic viscosity of air at ~15-20 C
 _RHO = 1.2
+#: suffix of the model-form member flown with the other drag anchor
+ALT_DRAG = "_altdrag"
+
+
+@dataclass(frozen=True)
+class DragAnchor:
+    """The anchors of the drag-area scaling (``exp2.transfer.drag_area`` in the config)."""
+
+    anchor: str
+    exponent: float
+    measured_cda_m2: float
+    measured_mass_kg: float
+    measured_source: str
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any]) -> DragAnchor:
+        """From ``exp2.transfer.drag_area``."""
+        m = cfg["measured"]
+        out = cls(
+            anchor=str(cfg["anchor"]),
+            exponent=float(cfg["exponent"]),
+            measured_cda_m2=float(m["cda_m2"]),
+            measured_mass_kg=float(m["mass_kg"]),
+            measured_source=str(m["source"]),
+        )
+        if out.anchor not in ("measured", "m100"):
+            raise ValueError(f"drag_area.anchor must be 'measured' or 'm100', got {out.anchor!r}")
+        return out
+
+    def other(self) -> DragAnchor:
+        """The same scaling from the other anchor."""
+        return replace(self, anchor="m100" if self.anchor == "measured" else "measured")
+
+
+def drag_area_m2(
+    target: PlatformSpec, reference: PlatformSpec, cal: Calibration, anchor: DragAnchor
+) -> tuple[float, str]:
+    """The target's airframe C_d A (m^2) scaled from the anchor as (m / m_anchor)^exponent, and
+    the source text."""
+    if anchor.anchor == "measured":
+        a, m0 = anchor.measured_cda_m2, anchor.measured_mass_kg
+        src = anchor.measured_source
+    else:
+        a, m0 = cal.drag_area_m2, reference.mass_kg
+        src = f"the M100's fitted C_d A ({reference.name}, {m0:g} kg)"
+    value = a * (target.mass_kg / m0) ** anchor.exponent
+    why = (
+        f"{a:.4f} m^2 at {m0:g} kg ({src}) x ({target.mass_kg:g} kg / {m0:g} kg)^"
+        f"{anchor.exponent:.3g} (geometric similarity)"
+    )
+    return float(value), why
+
+
+def model_form_members(variants: Sequence[str], primary: str) -> list[str]:
+    """The realistic-set files of the model-form band: every physics variant with the primary
+    drag anchor, and the primary variant with the other anchor (``<primary>_altdrag``)."""
+    return [*variants, f"{primary}{ALT_DRAG}"]
 
 
 def hover_reynolds(spec: PlatformSpec, payload_kg: float = 0.0) -> float:
@@ -59,6 +126,7 @@ def realistic_values(
     reference: PlatformSpec,
     cal: Calibration,
     reynolds_exponent: float,
+    anchor: DragAnchor,
     reference_payload_kg: float = 0.25,
     target_payload_kg: float = 0.0,
 ) -> dict[str, float]:
@@ -71,7 +139,7 @@ def realistic_values(
     re_ref = hover_reynolds(reference, reference_payload_kg)
     re_t = hover_reynolds(target, target_payload_kg)
     field = PHYSICS_VARIANTS[cal.physics]
-    cd_per_area = cal.drag_area_m2 / reference.frontal_area_m2
+    cda, _ = drag_area_m2(target, reference, cal, anchor)
     out = {
         "rotor.induced_power_factor": reference.rotor.induced_power_factor * cal.rotor_factor,
         "rotor.blade_cd0": reference.rotor.blade_cd0
@@ -80,7 +148,7 @@ def realistic_values(
         "rotor.rotor_drag_coefficient": cal.rotor_drag_coefficient,
         "rotor.wake_interference": cal.interference if field == "wake_interference" else 0.0,
         "rotor.induced_mu_slope": cal.interference if field == "induced_mu_slope" else 0.0,
-        "drag_coefficient": cd_per_area,
+        "drag_coefficient": cda / target.frontal_area_m2,
     }
     return {k: float(v) for k, v in out.items()}
 
@@ -90,12 +158,16 @@ def realistic_document(
     reference: PlatformSpec,
     cal: Calibration,
     reynolds_exponent: float,
+    anchor: DragAnchor,
     source: str,
     name: str,
     payload_kg: float = 0.0,
 ) -> dict[str, Any]:
     """A platform file (mapping) that extends ``target`` with the transferred values."""
-    vals = realistic_values(target, reference, cal, reynolds_exponent, target_payload_kg=payload_kg)
+    vals = realistic_values(
+        target, reference, cal, reynolds_exponent, anchor, target_payload_kg=payload_kg
+    )
+    _, drag_why = drag_area_m2(target, reference, cal, anchor)
     re_t, re_ref = hover_reynolds(target, payload_kg), hover_reynolds(reference, 0.25)
     why = {
         "rotor.induced_power_factor": "the M100's effective kappa (1.15 x rotor factor)",
@@ -106,15 +178,16 @@ def realistic_document(
         "rotor.wake_interference": "dimensionless: the M100's value (0 unless variant wake)",
         "rotor.induced_mu_slope": "dimensionless: the M100's value (0 unless advance_ratio)",
         "drag_coefficient": (
-            f"the M100's fitted C_d A per frontal area ({cal.drag_area_m2:.4f} m^2 / "
-            f"{reference.frontal_area_m2:g} m^2) on this platform's frontal area "
-            f"{target.frontal_area_m2:g} m^2"
+            f"airframe C_d A {drag_why}, on this file's frontal area {target.frontal_area_m2:g} m^2"
         ),
     }  # fmt: skip
     doc: dict[str, Any] = {
         "extends": target.name,
         "name": name,
-        "description": f"{target.description} - realistic parameter set ({cal.physics} physics)",
+        "description": (
+            f"{target.description} - realistic parameter set ({cal.physics} physics, "
+            f"drag area from the {anchor.anchor} anchor)"
+        ),
         "notes": (
             f"Generated by rule transfer_platforms (sim.experiments.exp23.transfer) from {source}. "
             "Values not listed are the paper-set file's."
@@ -125,7 +198,8 @@ def realistic_document(
         parts = key.split(".")
         for p in parts[:-1]:
             node = node.setdefault(p, {})
-        node[parts[-1]] = {"value": value, "source": f"{source}: {why[key]}"}
+        own = key == "drag_coefficient" and anchor.anchor == "measured"  # not from the fit
+        node[parts[-1]] = {"value": value, "source": why[key] if own else f"{source}: {why[key]}"}
     return doc
 
 
