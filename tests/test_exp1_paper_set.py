@@ -105,3 +105,52 @@ def test_counts_and_frame_on_the_fixture_summary(data) -> None:
     assert f["flight"].tolist() == [171, 215, 221]
     real = summary.set_index("flight").loc[[171, 215, 221], "energy_wh"].to_numpy()
     np.testing.assert_allclose(f["error_pct"], 100 * (np.array([20.0, 0.1, 16.0]) / real - 1))
+
+
+def test_peer_table_states_what_the_equations_are_compared_with() -> None:
+    """Eqs. (3)-(9) give cruise energy: the peer table has them against whole flights (as the
+    paper), with the replay's simulated non-cruise energy added, and against the measured cruise
+    energy, each MAPE recomputed here from its definition."""
+    from sim.experiments.exp1.experiment import (
+        PAPER_EQ,
+        PAPER_EQ_CRUISE,
+        PAPER_EQ_FULL,
+        paper_model_predictions,
+        peer_comparison,
+    )
+    from sim.models.paper import paper_params
+    from sim.models.peers import Vehicle
+
+    rng = np.random.default_rng(3)
+    n = 12
+    summary = pd.DataFrame(
+        {
+            "flight": np.arange(n),
+            "payload_g": np.repeat([0, 250, 500], 4),
+            "speed_ms": np.tile([4.0, 6.0, 8.0, 10.0], 3),
+            "altitude_m": 25.0,
+            "path_length_m": rng.uniform(800, 1200, n),
+            "energy_wh": rng.uniform(15, 30, n),
+            "cruise_energy_wh": rng.uniform(7, 15, n),
+        }
+    )
+    folds = pd.DataFrame({"flight": np.arange(n), "fold": np.arange(n) % 2})
+    sim_total = summary["energy_wh"].to_numpy() * 1.01
+    sim_cruise = summary["cruise_energy_wh"].to_numpy() * 0.98
+    validation = pd.DataFrame(
+        {"flight": np.arange(n), "energy_sim_wh": sim_total, "sim_cruise_wh": sim_cruise}
+    )
+    floor = {"primary": {"n_used": n, "mape_pct": 2.0, "per_payload_g": {}}}
+    table, _ = peer_comparison(
+        summary, folds, validation, paper_params("m100"), Vehicle.from_spec("m100"), floor
+    )
+    t = table.set_index("model")["mape_all_pct"]
+    eq = paper_model_predictions(summary, paper_params("m100"))
+    real, cruise = summary["energy_wh"].to_numpy(), summary["cruise_energy_wh"].to_numpy()
+
+    def mape(r, p):
+        return 100 * np.mean(np.abs((p - r) / r))
+
+    assert t[PAPER_EQ] == pytest.approx(mape(real, eq))
+    assert t[PAPER_EQ_FULL] == pytest.approx(mape(real, eq + sim_total - sim_cruise))
+    assert t[PAPER_EQ_CRUISE] == pytest.approx(mape(cruise, eq))

@@ -320,6 +320,12 @@ def paper_model_predictions(frame: pd.DataFrame, params: PaperParams) -> np.ndar
     )
 
 
+#: the rows of Choi's equations in the peer table (cruise-only energy; see peer_comparison)
+PAPER_EQ = "Choi 2026 Eqs. (3)-(9) (cruise only) vs whole flights"
+PAPER_EQ_FULL = "Choi 2026 Eqs. (3)-(9) + simulated non-cruise energy"
+PAPER_EQ_CRUISE = "Choi 2026 Eqs. (3)-(9) vs the measured cruise energy"
+
+
 def peer_comparison(
     summary: pd.DataFrame,
     folds: pd.DataFrame,
@@ -343,9 +349,18 @@ def peer_comparison(
         for f in range(k)
     ]
     preds: dict[str, tuple[str, np.ndarray]] = {}
-    v = validation.set_index("flight").loc[frame["flight"], "energy_sim_wh"].to_numpy(float)
+    val = validation.set_index("flight").loc[frame["flight"]]
+    v = val["energy_sim_wh"].to_numpy(float)
     preds["this work (MuJoCo replay, calibrated)"] = ("simulator", v)
-    preds["Choi 2026 Eqs. (3)-(9)"] = ("paper", paper_model_predictions(frame, paper))
+    eq = paper_model_predictions(frame, paper)
+    # Eqs. (3)-(9) give cruise energy only: as the paper uses them (against whole flights), with
+    # the replay's simulated non-cruise energy added (take-off, hovers, landing, ground), and
+    # against the measured cruise energy alone
+    preds[PAPER_EQ] = ("paper", eq)
+    noncruise = v - val["sim_cruise_wh"].to_numpy(float)
+    preds[PAPER_EQ_FULL] = ("paper + simulated non-cruise", eq + noncruise)
+    preds[PAPER_EQ_CRUISE] = ("paper vs measured cruise", eq)
+    real_of = {PAPER_EQ_CRUISE: frame["cruise_energy_wh"].to_numpy(float)}
     params = []
     notes: dict[str, str] = {}
     for name, model in make_peer_models(vehicle).items():
@@ -356,11 +371,11 @@ def peer_comparison(
             notes[name] = f"fit failed: {exc}"
         preds[name] = ("peer (fitted on training folds)", p)
         params.append(fitted)
-    real = frame["energy_wh"].to_numpy(float)
     payloads = sorted(frame["payload_g"].astype(int).unique())
     rows = []
     for name, (kind, p) in preds.items():
-        ok = np.isfinite(p)
+        real = real_of.get(name, frame["energy_wh"].to_numpy(float))
+        ok = np.isfinite(p) & np.isfinite(real) & (real != 0.0)
         row: dict[str, Any] = {"model": name, "kind": kind, "n": int(ok.sum())}
         row["mape_all_pct"] = stats.mape(real[ok], p[ok]) if ok.any() else math.nan
         row["note"] = notes.get(name, "")
