@@ -10,19 +10,18 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from sim.physics.constants import J_PER_WH
 from sim.data.flights import add_kinematics, energy_wh, iter_zip_flights, read_parameters
-from sim.io import DATA_FLOAT_FORMAT, atomic_path, write_csv_atomic
 from sim.data.phases import PHASES, PhaseParams, Segmentation, segment
 from sim.data.qc import QCParams, qc_flags
 from sim.data.wind import AnemometerConvention, ambient_wind, leg_spread, wind_from_deg
+from sim.physics.constants import J_PER_WH
+from sim.tables import read_table, write_table
 
 #: Phases whose duration and energy appear in the summary (``<phase>_duration_s`` etc.).
 SUMMARY_PHASES = ("takeoff", "cruise", "landing", "hover_start", "hover_end", "ground", "idle")
@@ -199,16 +198,17 @@ def write_outputs(
     parquet_path: str | os.PathLike[str],
     summary_path: str | os.PathLike[str],
 ) -> None:
-    """Write the tidy parquet (zstd) and the summary CSV, each atomically."""
-    with atomic_path(parquet_path) as tmp:
-        samples.to_parquet(tmp, index=False, compression="zstd", engine="pyarrow")
-    write_csv_atomic(summary, summary_path, DATA_FLOAT_FORMAT)
+    """Write the tidy parquet (zstd) and the summary CSV, each atomically, each validated
+    against its declared schema first (:mod:`sim.tables.data`)."""
+    write_table(samples, parquet_path, "flights")
+    write_table(summary, summary_path, "flight_summary")
 
 
 def load_summary(path: str | os.PathLike[str]) -> pd.DataFrame:
-    """Read flight_summary.csv back with the right dtypes (qc_flags as '' when clean)."""
-    df = pd.read_csv(Path(path), keep_default_na=True)
-    df["qc_flags"] = df["qc_flags"].fillna("").astype(str)
-    df["wind_phase"] = df["wind_phase"].fillna("").astype(str)
-    df["altitude_text"] = df["altitude_text"].astype(str)
-    return df
+    """Read flight_summary.csv, validated against its schema, with the declared dtypes
+    (qc_flags and wind_phase as '' when empty).
+
+    Raises:
+        sim.tables.TableError: naming the file, the column and the rows of any violation.
+    """
+    return read_table(path, "flight_summary")

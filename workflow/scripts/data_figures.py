@@ -4,11 +4,10 @@ import logging
 import sys
 from pathlib import Path
 
-import pandas as pd
-
 from sim.data import figures
 from sim.data.prepare import load_summary
 from sim.io import log_to_file
+from sim.tables import read_table
 
 
 def main(smk) -> None:
@@ -18,7 +17,7 @@ def main(smk) -> None:
     cfg = smk.params.data
     dpi = int(cfg["figures"]["dpi"])
     summary = load_summary(smk.input.summary)
-    samples = pd.read_parquet(smk.input.samples)
+    samples = read_table(smk.input.samples, "flights")
     stem = lambda key: Path(getattr(smk.output, key)).with_suffix("")  # noqa: E731
     figures.energy_vs_speed(summary, stem("energy_png"), dpi)
     figures.example_timeseries(

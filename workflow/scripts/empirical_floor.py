@@ -5,7 +5,8 @@ import sys
 
 from sim.data.floor import empirical_floor
 from sim.data.prepare import load_summary
-from sim.io import DATA_FLOAT_FORMAT, log_to_file, write_csv_atomic, write_json_atomic
+from sim.io import log_to_file, write_json_atomic
+from sim.tables import write_table
 
 
 def main(smk) -> None:
@@ -30,7 +31,7 @@ def main(smk) -> None:
         "variants": {"without_route_key": across_routes, "including_flagged_flights": all_flights},
     }
     write_json_atomic(smk.output.json, result)
-    write_csv_atomic(loo, smk.output.flights, DATA_FLOAT_FORMAT)
+    write_table(loo, smk.output.flights, "empirical_floor_flights")
     log.info(
         "primary floor %s: MAPE %.2f %% (n=%d used, %d singleton, %d flagged)",
         cfg["group_by"],

@@ -9,7 +9,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from sim.data import figures
 from sim.data.prepare import load_summary
@@ -20,6 +19,7 @@ from sim.data.wind import (
     scan_offset,
 )
 from sim.io import log_to_file, write_json_atomic
+from sim.tables import read_table
 
 #: Offsets scanned for the best (frame, sense) family (deg), step 1 deg.
 SCAN_OFFSETS_DEG = np.arange(-45.0, 46.0, 1.0)
@@ -44,7 +44,7 @@ def main(smk) -> None:
         "anemometer_speed_ms",
         "anemometer_angle_deg",
     ]
-    samples = pd.read_parquet(smk.input.samples, columns=cols)
+    samples = read_table(smk.input.samples, "flights", columns=cols)
     samples = samples[samples["flight"].isin(route_ids) & (samples["leg"] >= 0)]
     discrete = evaluate_conventions(samples, candidate_conventions())
     table = discrete.groupby("convention")["leg_spread_ms"].agg(["median", "mean", "count"])
