@@ -17,6 +17,7 @@ from sim.flight.runner import simulate
 from sim.models.paper import paper_breakdown, paper_energy_wh
 from sim.physics.atmosphere import moist_air_density
 from sim.vehicle.spec import load_platform
+from sim.tables import read_table, write_table
 
 MISSION = {"distance_m": 300.0, "altitude_m": 10.0, "heading_deg": 0.0}
 PAPER = {
@@ -174,13 +175,13 @@ def test_tiny_end_to_end_curve_is_deterministic(tmp_path):
     pts = exp2_points(cfg)
     assert len(pts) == 4 + 2
     df = run_mod.run_batch(pts, cfg["mission"], cfg["capacity_factor"])
-    run_mod.write_csv_atomic(df, tmp_path / "a.csv")
+    write_table(df, tmp_path / "a.csv", "exp23_points")
     # Any subset reruns to identical numbers (seed from the key): the turbulent point alone.
     turb = [p for p in pts if p.draw == 1][:1]
     again = run_mod.run_batch(turb, cfg["mission"], cfg["capacity_factor"])
     row = df[df["key"] == turb[0].key]
     assert again["energy_wh"].iloc[0] == row["energy_wh"].iloc[0]
-    sim = concat_batches([pd.read_csv(tmp_path / "a.csv")])
+    sim = concat_batches([read_table(tmp_path / "a.csv", "exp23_points")])
     out = exp2_tables(sim, cfg, PAPER)
     ev, t4 = out["speed_curves"], out["table4"]
     assert set(ev["model"]) == {"sim", "paper"} and len(ev) == 8

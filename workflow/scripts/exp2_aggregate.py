@@ -6,26 +6,26 @@ The Monte Carlo draws and the extended optimum come from rules exp2_parameter_mc
 import logging
 import sys
 
-import pandas as pd
 import yaml
 
 from sim.experiments.exp23.aggregate import concat_batches
 from sim.experiments.exp23.exp2 import exp2_tables
-from sim.io import log_to_file, write_csv_atomic
+from sim.io import log_to_file
+from sim.tables import read_table, write_table
 
 
 def main(smk) -> None:
     """Concatenate the batches and write the Experiment 2 tables."""
     log_to_file(smk.log[0])
-    sim = concat_batches([pd.read_csv(p, keep_default_na=True) for p in smk.input.batches])
+    sim = concat_batches([read_table(p, "exp23_points") for p in smk.input.batches])
     with open(smk.input.paper_values, encoding="utf-8") as fh:
         paper = yaml.safe_load(fh)
-    draws = pd.read_csv(smk.input.draws)
-    ext = pd.read_csv(smk.input.extended)
+    draws = read_table(smk.input.draws, "exp2_parameter_mc")
+    ext = read_table(smk.input.extended, "exp2_extended")
     out = exp2_tables(sim, smk.params.cfg, paper, draws, ext)
-    write_csv_atomic(sim, smk.output.points)
+    write_table(sim, smk.output.points, "exp23_points")
     for name in ("speed_curves", "table4", "quasi_steady_check"):
-        write_csv_atomic(out[name], getattr(smk.output, name))
+        write_table(out[name], getattr(smk.output, name), f"exp2_{name}")
     qs = out["quasi_steady_check"]
     logging.info(
         "quasi-steady vs closed loop, cruise: max |error| %.2f %%",

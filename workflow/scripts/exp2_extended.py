@@ -3,19 +3,18 @@
 import logging
 import sys
 
-import pandas as pd
-
 from sim.experiments.exp23.aggregate import concat_batches
 from sim.experiments.exp23.exp2 import extended_table
-from sim.io import log_to_file, write_csv_atomic
+from sim.io import log_to_file
+from sim.tables import read_table, write_table
 
 
 def main(smk) -> None:
     """Write the extended-range optimum per case and model."""
     log_to_file(smk.log[0])
-    sim = concat_batches([pd.read_csv(p, keep_default_na=True) for p in smk.input.batches])
+    sim = concat_batches([read_table(p, "exp23_points") for p in smk.input.batches])
     table = extended_table(sim, smk.params.cfg)
-    write_csv_atomic(table, smk.output.extended)
+    write_table(table, smk.output.extended, "exp2_extended")
     logging.info("extended optimum:\n%s", table.to_string())
 
 

@@ -2,15 +2,14 @@
 
 import sys
 
-import pandas as pd
-
 from sim.experiments.exp23.figures import figure2
+from sim.tables import read_table
 
 
 def main(smk) -> None:
     """Draw Figure 2 from speed_curves.csv and table4.csv."""
-    ev = pd.read_csv(smk.input.speed_curves)
-    t4 = pd.read_csv(smk.input.table4)
+    ev = read_table(smk.input.speed_curves, "exp2_speed_curves")
+    t4 = read_table(smk.input.table4, "exp2_table4")
     figure2(ev, t4, smk.output.png[: -len(".png")], int(smk.params.dpi))
 
 

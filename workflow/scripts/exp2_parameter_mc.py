@@ -3,19 +3,18 @@
 import logging
 import sys
 
-import pandas as pd
-
 from sim.experiments.exp23.aggregate import concat_batches
 from sim.experiments.exp23.exp2 import parameter_mc_curves
-from sim.io import log_to_file, write_csv_atomic
+from sim.io import log_to_file
+from sim.tables import read_table, write_table
 
 
 def main(smk) -> None:
     """Write the energy draws (case, model, draw, speed) of the parameter Monte Carlo."""
     log_to_file(smk.log[0])
-    sim = concat_batches([pd.read_csv(p, keep_default_na=True) for p in smk.input.batches])
+    sim = concat_batches([read_table(p, "exp23_points") for p in smk.input.batches])
     draws = parameter_mc_curves(sim, smk.params.cfg)
-    write_csv_atomic(draws, smk.output.draws)
+    write_table(draws, smk.output.draws, "exp2_parameter_mc")
     logging.info("%d draws x speeds x cases x models", len(draws))
 
 

@@ -3,27 +3,27 @@
 import logging
 import sys
 
-import pandas as pd
 import yaml
 
 from sim.experiments.exp23.aggregate import concat_batches, shared_rows
 from sim.experiments.exp23.exp3 import exp3_tables
-from sim.io import log_to_file, write_csv_atomic
+from sim.io import log_to_file
+from sim.tables import read_table, write_table
 
 
 def main(smk) -> None:
     """Concatenate the batches and write the Experiment 3 tables."""
     log_to_file(smk.log[0])
     sim = concat_batches(
-        [pd.read_csv(p, keep_default_na=True) for p in smk.input.batches]
+        [read_table(p, "exp23_points") for p in smk.input.batches]
         + shared_rows(smk.params.cfg, smk.params.exp2_cfg, smk.input.exp2_batches)
     )
     with open(smk.input.paper_values, encoding="utf-8") as fh:
         paper = yaml.safe_load(fh)
     out = exp3_tables(sim, smk.params.cfg, paper)
-    write_csv_atomic(sim, smk.output.points)
+    write_table(sim, smk.output.points, "exp23_points")
     for name in ("scenario_curves", "table3", "wind_optimal_speed", "densities"):
-        write_csv_atomic(out[name], getattr(smk.output, name))
+        write_table(out[name], getattr(smk.output, name), f"exp3_{name}")
     logging.info("exp3: %d closed-loop points, %d table rows", len(sim), len(out["table3"]))
 
 

@@ -29,6 +29,7 @@ from sim.flight.status import ExitStatus
 from sim.models.paper import paper_breakdown
 from sim.physics.atmosphere import moist_air_density
 from sim.physics.constants import J_PER_WH
+from sim.tables import read_table
 from sim.vehicle.spec import load_platform
 
 __all__ = [
@@ -65,7 +66,7 @@ def shared_rows(
     """Rows of the Experiment 2 batch CSVs that Experiment 3 takes instead of flying them
     (:func:`sim.experiments.exp23.points.exp3_shared_batches`); raises if one is missing."""
     want = {p.key for ps in exp3_shared_batches(cfg3, cfg2).values() for p in ps}
-    frames = [pd.read_csv(p, keep_default_na=True) for p in exp2_batch_csvs]
+    frames = [read_table(p, "exp23_points") for p in exp2_batch_csvs]
     got = [f[f["key"].isin(want)] for f in frames]
     have = set().union(*(set(f["key"]) for f in got)) if got else set()
     if have != want:
@@ -133,7 +134,10 @@ def paper_energy_wind_wh(
 
 
 def band(draws: np.ndarray) -> tuple[float, float]:
-    """2.5 and 97.5 % of Monte Carlo draws."""
+    """2.5 and 97.5 % of the finite Monte Carlo draws; (NaN, NaN) when none is finite (the
+    point is infeasible: its row says why), so that one such point never stops a table."""
+    if not np.isfinite(np.asarray(draws, dtype=float)).any():
+        return _NAN, _NAN
     s = interval_summary(draws)
     return s.lo, s.hi
 

@@ -42,10 +42,10 @@ from sim.experiments.exp23.points import Point, wind_enu
 from sim.flight.mission import StraightMission
 from sim.flight.runner import InfeasibleError, Result, SimConfig, simulate
 from sim.flight.status import ExitStatus
-from sim.io import write_csv_atomic
 from sim.physics.atmosphere import Environment
 from sim.physics.battery import TheveninBattery
 from sim.physics.constants import J_PER_WH, SECONDS_PER_HOUR
+from sim.tables import write_table
 from sim.vehicle.spec import PlatformSpec, load_platform
 
 __all__ = [
@@ -286,7 +286,7 @@ def run_batch_job(
         raise ValueError(f"{experiment}: unknown batch {batch!r} (have {list(batches)[:3]}...)")
     t0 = time.perf_counter()
     df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]))
-    write_csv_atomic(df, out)
+    write_table(df, out, "exp23_points")
     logging.getLogger(__name__).info(
         "%s batch %s: %d points, %d feasible, %.1f s", experiment, batch, len(df),
         int(df["feasible"].sum()), time.perf_counter() - t0,
