@@ -16,8 +16,8 @@ from sim.flight.mission import StraightMission
 from sim.flight.runner import simulate
 from sim.models.paper import paper_breakdown, paper_energy_wh
 from sim.physics.atmosphere import moist_air_density
-from sim.vehicle.spec import load_platform
 from sim.tables import read_table, write_table
+from sim.vehicle.spec import load_platform
 
 MISSION = {"distance_m": 300.0, "altitude_m": 10.0, "heading_deg": 0.0}
 PAPER = {

@@ -97,7 +97,7 @@ def _row(p) -> dict:
 
 def _make_infeasible(sim: pd.DataFrame, mask: pd.Series, reason: str) -> pd.DataFrame:
     sim = sim.copy()
-    for col in ROW_COLUMNS[ROW_COLUMNS.index("cruise_energy_wh") :] + ["energy_wh"]:
+    for col in [*ROW_COLUMNS[ROW_COLUMNS.index("cruise_energy_wh") :], "energy_wh"]:
         sim.loc[mask, col] = float("nan")
     sim.loc[mask, "energy_real_battery_wh"] = float("nan")
     sim.loc[mask, "feasible"] = False
