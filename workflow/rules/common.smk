@@ -9,3 +9,9 @@ RESOURCES = config["paths"]["resources"]
 RESULTS = config["paths"]["results"]
 LOGS = config["paths"]["logs"]
 ENV = "../../envs/pipeline.yaml"
+
+# Checks JSON schema cannot express (platform names, payload capability, speed limits), before
+# any job: one error naming the configuration key (sim/config_checks.py).
+from sim.config_checks import check_config
+
+check_config(config)
