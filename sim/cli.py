@@ -169,7 +169,7 @@ def _spinner(desc: str, quiet: bool) -> Iterator[None]:
             bar.close()
 
 
-def _platform(name: str | None, file: Path | None) -> str:
+def _platform(name: str | None, file: Path | None) -> str | Path:
     if name and file:
         _fail("give either a platform name or --platform-file, not both")
     if not name and not file:
@@ -177,7 +177,7 @@ def _platform(name: str | None, file: Path | None) -> str:
     if file is not None:
         if not file.is_file():
             _fail(f"platform file {str(file)!r} does not exist")
-        return str(file)
+        return file  # a Path: always read as a file, never looked up as a name
     assert name is not None
     return name
 

@@ -20,7 +20,14 @@ from sim.planner.base import (
     PlannerError,
     one_line,
 )
-from sim.planner.checks import check_altitude, check_legs, check_payload, check_reserve, check_speed
+from sim.planner.checks import (
+    check_altitude,
+    check_legs,
+    check_payload,
+    check_reserve,
+    check_simulated_time,
+    check_speed,
+)
 from sim.planner.platforms import ResolvedPlatform, max_airspeed_ms, resolve_platform
 from sim.planner.results import Endurance, Estimate, Range
 from sim.planner.routes import Route, build_mission, flight_heights, heading_unit, load_route
@@ -157,7 +164,7 @@ def _time_bound_s(spec: PlatformSpec, payload_kg: float, env: Environment) -> fl
 def _until_reserve(
     spec: PlatformSpec, mission: Mission, env: Environment, seed: int, payload: float
 ) -> Result:
-    cfg = SimConfig(max_duration_s=_time_bound_s(spec, payload, env))
+    cfg = SimConfig(max_duration_s=check_simulated_time(spec, _time_bound_s(spec, payload, env)))
     res = simulate_mission(spec, mission, env, seed, payload, cfg)
     if res.status is not ExitStatus.BATTERY_DEPLETED:
         raise PlannerError(f"{spec.name}: the flight ended before the battery did: {res.reason}")

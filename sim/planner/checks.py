@@ -12,6 +12,12 @@ from sim.vehicle.spec import (
     PlatformSpec,
 )
 
+#: Longest flight an endurance or range run may simulate (s): 6 h, above the bound of every
+#: shipped platform (at most 3.9 h: three times the ideal-hover endurance, planner.base) and far
+#: beyond any multirotor's real endurance. The log is preallocated for the whole bound at 10 Hz
+#: (216,000 rows here); without this limit a 1e9 Ah pack asked for petabytes.
+MAX_SIMULATED_TIME_S = 6 * 3600.0
+
 
 def check_payload(spec: PlatformSpec, payload_kg: float) -> float:
     if not math.isfinite(payload_kg) or payload_kg < 0.0:
@@ -73,3 +79,16 @@ def check_legs(
                 f"leg {k + 1} needs {air:.1f} m/s airspeed against the wind at {speed_ms:g} m/s "
                 f"ground speed, beyond {spec.name}'s maximum of about {vmax:.1f} m/s"
             )
+
+
+def check_simulated_time(spec: PlatformSpec, bound_s: float) -> float:
+    """``bound_s`` (the simulated-time bound of an endurance/range run) when within
+    :data:`MAX_SIMULATED_TIME_S`; otherwise one clear error naming the battery."""
+    if not (math.isfinite(bound_s) and 0.0 < bound_s <= MAX_SIMULATED_TIME_S):
+        b = spec.battery
+        raise PlannerError(
+            f"{spec.name}: a {b.capacity_ah:g} Ah ({b.energy_wh:.4g} Wh) battery could last up "
+            f"to {bound_s / 3600:.3g} h of flight, beyond the {MAX_SIMULATED_TIME_S / 3600:g} h "
+            "the planner simulates (battery.capacity_ah too large?)"
+        )
+    return bound_s

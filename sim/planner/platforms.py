@@ -9,8 +9,6 @@ import pathlib
 from dataclasses import dataclass
 from typing import Any
 
-import yaml
-
 from sim.physics.atmosphere import Environment
 from sim.physics.quasi_steady import max_level_airspeed
 from sim.planner.base import (
@@ -25,8 +23,10 @@ from sim.vehicle.spec import (
     PlatformError,
     PlatformSpec,
     available_platforms,
+    is_platform_name,
     load_platform,
 )
+from sim.yamlio import YamlFileError, read_yaml
 
 
 @dataclass(frozen=True)
@@ -99,11 +99,9 @@ def _override(obj: Any, dotted: str, value: float, path: pathlib.Path) -> Any:
 
 def apply_calibration_file(spec: PlatformSpec, path: pathlib.Path) -> PlatformSpec:
     try:
-        raw = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise PlannerError(
-            f"cannot read calibration file {rel_path(path)}: {one_line(exc)}"
-        ) from None
+        raw = read_yaml(path, "calibration file")
+    except YamlFileError as exc:
+        raise PlannerError(one_line(exc)) from None
     if not isinstance(raw, dict):
         raise PlannerError(f"calibration file {rel_path(path)} is not a YAML mapping")
     if "parameters" not in raw:
@@ -161,7 +159,7 @@ def resolve_platform(
     if isinstance(platform, PlatformSpec):
         return ResolvedPlatform(platform, f"given spec ({platform.name})", False)
     p = str(platform)
-    is_path = p.endswith((".yaml", ".yml")) or os.sep in p or "/" in p
+    is_path = isinstance(platform, os.PathLike) or not is_platform_name(p)
     if is_path and not pathlib.Path(p).is_file():
         raise PlannerError(f"platform file {p!r} does not exist")
     try:

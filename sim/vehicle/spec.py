@@ -25,13 +25,14 @@ import itertools
 import json
 import math
 import pathlib
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
 import jsonschema
-import yaml
 
 from sim.physics.constants import STANDARD_GRAVITY_MS2
+from sim.yamlio import YamlFileError, read_yaml
 
 __all__ = [
     "STANDARD_GRAVITY_MS2",
@@ -42,6 +43,7 @@ __all__ = [
     "PlatformSpec",
     "RotorAeroSpec",
     "available_platforms",
+    "is_platform_name",
     "load_platform",
 ]
 
@@ -299,6 +301,12 @@ def _validator() -> jsonschema.Draft202012Validator:
 
 # the OCV table's stored energy must match the pack's rated energy within this fraction
 _RATED_ENERGY_TOLERANCE = 0.01
+#: Adjacent rotor discs (hubs ``2 L sin(pi/n)`` apart on the ring) may overlap by at most this
+#: fraction of a rotor diameter: a few per cent covers rounded published dimensions and the
+#: small overlaps real frames accept with staggered rotor heights. A file that needs more (a
+#: paper's disc area on another airframe's arms) says so with ``disc_overlap_allowance``.
+DISC_OVERLAP_TOLERANCE = 0.05
+_NAME = re.compile(r"^[a-z0-9_]+$")
 # longest chain of ``extends:`` (a platform file building on another)
 _MAX_EXTENDS_DEPTH = 8
 
@@ -307,9 +315,16 @@ _MAX_EXTENDS_DEPTH = 8
 _CACHE: dict[tuple[str, int, int], tuple[PlatformSpec, tuple]] = {}
 
 
+def is_platform_name(text: str) -> bool:
+    """True when ``text`` can be a platform name (``[a-z0-9_]+``); anything else is a path."""
+    return bool(_NAME.match(text))
+
+
 def _resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
+    """A :class:`pathlib.Path` is always a file; a string is a name when it looks like one
+    (:func:`is_platform_name`), otherwise a file (``x.bin`` is a file, not a name)."""
     p = pathlib.Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.parent != pathlib.Path("."):
+    if isinstance(name_or_path, pathlib.PurePath) or not is_platform_name(str(name_or_path)):
         if not p.is_file():
             raise PlatformError(f"platform file {p} does not exist")
         return p
@@ -334,8 +349,51 @@ def _src(prefix: str, d: dict[str, Any], sources: dict[str, str]) -> None:
             _src(f"{prefix}{k}.", v, sources)
 
 
+def _check_finite(path: pathlib.Path, node: Any, where: str = "") -> None:
+    """Every number finite: JSON schema's ``type: number`` and its bounds let NaN through
+    (every comparison with NaN is false), and YAML reads ``.nan`` / ``.inf`` as floats."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            _check_finite(path, v, f"{where}.{k}" if where else str(k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            _check_finite(path, v, f"{where}[{i}]")
+    elif isinstance(node, float) and not math.isfinite(node):
+        field_name = where.replace(".value[", "[").removesuffix(".value")
+        raise PlatformError(f"{path}: field {field_name}: {node!r} is not a finite number")
+
+
+def _check_geometry(path: pathlib.Path, raw: dict[str, Any]) -> None:
+    """Adjacent rotor discs may not overlap by more than the tolerance (or the file's own,
+    documented ``disc_overlap_allowance``); the pack is part of the take-off mass."""
+    n, arm, radius = _v(raw, "n_rotors"), _v(raw, "arm_length_m"), _v(raw, "rotor_radius_m")
+    spacing = 2.0 * arm * math.sin(math.pi / n)
+    overlap = 2.0 * radius - spacing
+    allowed = raw["disc_overlap_allowance"]["value"] if "disc_overlap_allowance" in raw else None
+    tol = DISC_OVERLAP_TOLERANCE if allowed is None else allowed
+    if overlap > tol * 2.0 * radius + 1e-12:
+        how = (
+            f"the file's disc_overlap_allowance {allowed:g}"
+            if allowed is not None
+            else f"the tolerance of {100 * DISC_OVERLAP_TOLERANCE:g} % (DISC_OVERLAP_TOLERANCE)"
+        )
+        raise PlatformError(
+            f"{path}: fields n_rotors={n}, arm_length_m={arm:g}, rotor_radius_m={radius:g}: "
+            f"adjacent hubs are {spacing:.3f} m apart, so the {2 * radius:.3f} m discs overlap "
+            f"by {overlap:.3f} m ({100 * overlap / (2 * radius):.0f} % of a diameter), beyond "
+            f"{how}: shorten the rotors, lengthen the arms, or document an exception with "
+            "disc_overlap_allowance"
+        )
+    if _v(raw["battery"], "mass_kg") >= _v(raw, "mass_kg"):
+        raise PlatformError(
+            f"{path}: field battery.mass_kg={_v(raw['battery'], 'mass_kg'):g} must be below "
+            f"mass_kg={_v(raw, 'mass_kg'):g} (the take-off mass includes the pack)"
+        )
+
+
 def _check_semantics(path: pathlib.Path, raw: dict[str, Any]) -> None:
     """Cross-field checks that JSON schema cannot express."""
+    _check_geometry(path, raw)
     bat = raw["battery"]
     soc = _v(bat, "ocv_soc")
     ocv = _v(bat, "ocv_v_per_cell")
@@ -405,10 +463,9 @@ def _stat_key(path: pathlib.Path) -> tuple[str, int, int]:
 
 def _read_yaml(path: pathlib.Path) -> dict[str, Any]:
     try:
-        with path.open(encoding="utf-8") as fh:
-            raw = yaml.safe_load(fh)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise PlatformError(f"{path}: cannot read platform YAML: {exc}") from exc
+        raw = read_yaml(path, "platform file")
+    except YamlFileError as exc:
+        raise PlatformError(str(exc)) from None
     if not isinstance(raw, dict):
         raise PlatformError(f"{path}: top level must be a mapping, got {type(raw).__name__}")
     return raw
@@ -452,11 +509,12 @@ def _read_raw(
 
 def _load_uncached(path: pathlib.Path, chain: list[pathlib.Path] | None = None) -> PlatformSpec:
     raw = _read_raw(path, chain=chain)
+    _check_finite(path, raw)
     validator = _validator()
     errors = sorted(validator.iter_errors(raw), key=lambda e: list(map(str, e.absolute_path)))
     if errors:
         e = errors[0]
-        where = ".".join(str(p) for p in e.absolute_path) or "<top level>"
+        where = ".".join(str(p) for p in e.absolute_path).removesuffix(".value") or "<top level>"
         more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
         raise PlatformError(f"{path}: field {where}: {e.message}{more}")
     _check_semantics(path, raw)

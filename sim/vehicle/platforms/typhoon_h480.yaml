@@ -18,6 +18,7 @@ mass_kg: {value: 1.85, source: "Choi 2026 sec 2.2 (PX4 Gazebo typhoon_h480 is 2.
 n_rotors: {value: 6, source: "Yuneec Typhoon H480 hexacopter; Choi 2026"}
 arm_length_m: {value: 0.243, source: "PX4 Gazebo typhoon_h480 rotor links at 0.2427 m from the CoM (e.g. rotor_4 at (-0.0019, 0.2427, 0.0822))"}
 rotor_radius_m: {value: 0.1500, source: "derived from Choi 2026 total disc area 0.424 m^2 / 6 = pi R^2 (PX4 model uses 0.128 m; see notes)"}
+disc_overlap_allowance: {value: 0.20, source: "documented exception (see notes): Choi 2026's disc area 0.424 m^2 on PX4's 0.243 m arms gives discs overlapping by 57 mm, 19 % of a diameter, physically inconsistent but kept to reproduce the paper"}
 rotor_height_m: {value: 0.082, source: "PX4 Gazebo typhoon_h480 rotor link z = 0.0822 m"}
 rotor_azimuth_offset_deg: {value: 30.0, source: "PX4 Gazebo typhoon_h480 rotors at azimuths 30, 90, 150, 210, 270, 330 deg"}
 inertia_kgm2: {value: [0.011, 0.015, 0.021], source: "PX4 Gazebo typhoon_h480 base_link inertia (for 2.02 kg; not rescaled)"}
