@@ -164,8 +164,9 @@ def test_absurd_battery_stops_the_planner_at_once(capacity_ah, command):
     )
     fn = planner.endurance if command == "endurance" else planner.max_range
     t0 = time.perf_counter()
-    with pytest.raises(PlannerError, match=rf"iris: a {re.escape(f'{capacity_ah:g}')} Ah .* beyond the 6 h the "
-                       r"planner simulates \(battery\.capacity_ah too large\?\)"):  # fmt: skip
+    ah = re.escape(f"{capacity_ah:g}")
+    msg = rf"iris: a {ah} Ah .* beyond the 6 h the planner simulates \(battery\.capacity_ah too"
+    with pytest.raises(PlannerError, match=msg):
         fn(spec, 0.0)
     assert time.perf_counter() - t0 < 5.0  # before: 2.92 PiB allocation / no answer in 90 s
 

@@ -364,3 +364,55 @@ def fetch_dataset(
         return manifest
     finally:
         shutil.rmtree(staging, ignore_errors=True)
+
+
+# --------------------------------------------------------------------------------------------
+# versions: a failed re-download never touches the installed copy
+# --------------------------------------------------------------------------------------------
+
+#: Keys of the ``dataset`` section that do not change which files are retrieved.
+_UNVERSIONED_KEYS = frozenset({"timeout_s"})
+#: Sub-folder of the raw folder holding one verified download per dataset configuration.
+VERSIONS_DIR = "versions"
+MANIFEST_FILE = "MANIFEST.json"
+
+
+def dataset_key(dataset_cfg: Mapping[str, Any], env: Mapping[str, str] | None = None) -> str:
+    """Name of the version folder of a dataset configuration: ``<source>-<12 hex digits>``.
+
+    The digits are the SHA-256 of the canonical JSON of the ``dataset`` section (without
+    ``timeout_s``) and of :data:`MIRROR_ENV_VAR`; changing the mirror, the source or the file
+    list gives a new folder, so the download into it cannot delete an earlier verified copy.
+    """
+    env = os.environ if env is None else env
+    ident = {k: dataset_cfg[k] for k in sorted(dataset_cfg) if k not in _UNVERSIONED_KEYS}
+    ident[MIRROR_ENV_VAR] = env.get(MIRROR_ENV_VAR)
+    digest = hashlib.sha256(json.dumps(ident, sort_keys=True).encode("utf-8")).hexdigest()
+    return f"{dataset_cfg['source']}-{digest[:12]}"
+
+
+def install_dataset(version_dir: str | os.PathLike[str], raw_dir: str | os.PathLike[str]) -> dict:
+    """Install a verified download (``version_dir``, written by :func:`fetch_dataset`) into
+    ``raw_dir``: every file of its manifest is checked against the manifest's sha256 first, then
+    hard-linked (copied across file systems) into place atomically, ``MANIFEST.json`` last.
+
+    Raises:
+        ChecksumError: a file of the version differs from its manifest; ``raw_dir`` untouched.
+    """
+    src, dst = Path(version_dir), Path(raw_dir)
+    manifest = json.loads((src / MANIFEST_FILE).read_text(encoding="utf-8"))
+    names = sorted(manifest["files"])
+    for name in names:
+        actual = file_hash(src / name, "sha256")
+        if actual != manifest["files"][name]["sha256"]:
+            raise ChecksumError(str(src / name), "sha256", manifest["files"][name]["sha256"], actual)
+    dst.mkdir(parents=True, exist_ok=True)
+    for name in [*names, MANIFEST_FILE]:
+        tmp = dst / f".{name}.installing"
+        tmp.unlink(missing_ok=True)
+        try:
+            os.link(src / name, tmp)
+        except OSError:
+            shutil.copy2(src / name, tmp)
+        os.replace(tmp, dst / name)
+    return manifest

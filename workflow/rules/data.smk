@@ -2,13 +2,21 @@
 # the offline mirror), parse the 209 flights, and derive the figures and the empirical floor.
 # Every rule is thin: rule `foo` runs workflow/scripts/foo.py, which calls sim.data.
 # Target of the whole part:  snakemake --cores 2 data
+from sim.data.download import dataset_key
+
+
+# Each dataset configuration downloads into a version folder of its own (RAW/versions/<key>,
+# sim.data.download.dataset_key); install_dataset links a verified version into RAW only after
+# the download succeeded. Snakemake deletes a job's outputs before it runs, so a download that
+# fails (e.g. a corrupt mirror) can only lose its own folder, never the installed copy.
+RAW_VERSION = f"{RAW}/versions/{dataset_key(config['dataset'])}"
 
 
 rule download:
     output:
-        parameters=f"{RAW}/parameters.csv",
-        flights=f"{RAW}/flights.zip",
-        manifest=f"{RAW}/MANIFEST.json",
+        parameters=f"{RAW_VERSION}/parameters.csv",
+        flights=f"{RAW_VERSION}/flights.zip",
+        manifest=f"{RAW_VERSION}/MANIFEST.json",
     params:
         dataset=config["dataset"],
     log:
@@ -21,11 +29,28 @@ rule download:
         "../scripts/download.py"
 
 
+rule install_dataset:
+    input:
+        **rules.download.output,
+    output:
+        parameters=f"{RAW}/parameters.csv",
+        flights=f"{RAW}/flights.zip",
+        manifest=f"{RAW}/MANIFEST.json",
+    log:
+        f"{LOGS}/data/install_dataset.log",
+    benchmark:
+        f"{LOGS}/benchmarks/install_dataset.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/install_dataset.py"
+
+
 rule prepare_flights:
     input:
-        parameters=rules.download.output.parameters,
-        flights=rules.download.output.flights,
-        manifest=rules.download.output.manifest,
+        parameters=rules.install_dataset.output.parameters,
+        flights=rules.install_dataset.output.flights,
+        manifest=rules.install_dataset.output.manifest,
     output:
         samples=f"{PROCESSED}/flights.parquet",
         summary=f"{PROCESSED}/flight_summary.csv",
@@ -105,6 +130,7 @@ rule data_figures:
 rule data:
     input:
         rules.download.output,
+        rules.install_dataset.output,
         rules.prepare_flights.output,
         rules.wind_convention.output,
         rules.empirical_floor.output,
