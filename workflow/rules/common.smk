@@ -15,3 +15,16 @@ ENV = "../../envs/pipeline.yaml"
 from sim.config_checks import check_config
 
 check_config(config)
+
+# Resume after an interrupt: a killed run's locks are removed when no other Snakemake process
+# works here (sim/workflow_state.py); incomplete jobs are rerun (workflow/profiles/default).
+import sys
+
+from sim.workflow_state import clear_stale_locks
+
+if clear_stale_locks():
+    print(
+        "uav-energy: removed the stale locks of an interrupted run (no other Snakemake "
+        "process works in this directory)",
+        file=sys.stderr,
+    )
