@@ -245,7 +245,8 @@ def test_pdf_contains_table_values_from_inputs(rendered: dict[str, Any]) -> None
 def test_html_is_self_contained_with_svg(rendered: dict[str, Any]) -> None:
     html = rendered["result"].html.read_text()
     assert "data:image/svg+xml;base64," in html
-    assert "file://" not in html and ".png" not in html.split("<main>")[1]
+    main = html.split("<main>")[1]
+    assert "file://" not in html and not re.search(r'(src|href)="[^"]*\.png', main)
     assert html.count("<figure") == _n_figures()
     assert "Figure 1." in html and "Table 1." in html
     svg = base64.b64decode(html.split("data:image/svg+xml;base64,")[1].split('"')[0])

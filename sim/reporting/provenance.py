@@ -9,6 +9,7 @@ than raising; the dataset manifest, which the report declares as an input, must 
 from __future__ import annotations
 
 import datetime as _dt
+import hashlib
 import importlib.metadata as metadata
 import os
 import platform
@@ -157,6 +158,57 @@ def dataset_manifest(path: str | Path) -> dict[str, Any]:
     }
 
 
+#: Kinds of report inputs by suffix, for the content listing.
+_KINDS = {".csv": "table", ".json": "table", ".yaml": "table", ".png": "figure", ".svg": "figure"}
+_HASH_CHUNK = 1 << 20
+
+
+def sha256_file(path: str | Path) -> str:
+    """Hex SHA-256 of a file's bytes."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        while chunk := fh.read(_HASH_CHUNK):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def content_hashes(
+    inputs: Mapping[str, str | Path], root: str | Path, manifest: str | Path
+) -> dict[str, Any]:
+    """SHA-256 of every table and figure the report shows, and one digest over them all.
+
+    ``inputs`` are the report's declared inputs (``{key: path relative to root}``); every file
+    is hashed once. ``MANIFEST.json`` itself is left out (it records where the data came from,
+    e.g. the mirror's absolute path, which differs between checkouts); the dataset enters
+    through the checksums it records for the installed files (verified by the download).
+    ``listing`` is in ``sha256sum`` format (``<sha256>  <path>``, sorted by path), so
+    ``sha256sum -c`` checks it, and ``digest`` is the SHA-256 of the listing: equal for equal
+    results whatever the run's wall times, machine, core count or checkout.
+    """
+    base = Path(root)
+    hashes: dict[str, str] = {}
+    for rel in sorted({str(v) for v in inputs.values()}):
+        if Path(rel).name == "MANIFEST.json":
+            continue
+        check_file(base / rel, "report input")
+        hashes[rel] = sha256_file(base / rel)
+    man = Path(manifest)
+    raw = man.parent.relative_to(base) if man.is_relative_to(base) else man.parent
+    for f in dataset_manifest(man)["files"]:
+        if f["sha256"]:
+            hashes[str(raw / f["name"])] = str(f["sha256"])
+    listing = "".join(f"{h}  {name}\n" for name, h in sorted(hashes.items()))
+    rows = [
+        {"path": name, "kind": _KINDS.get(Path(name).suffix, "data"), "sha256": h}
+        for name, h in sorted(hashes.items())
+    ]
+    return {
+        "files": rows,
+        "listing": listing,
+        "digest": hashlib.sha256(listing.encode("utf-8")).hexdigest(),
+    }
+
+
 def find_seeds(config: Mapping[str, Any], prefix: str = "") -> list[dict[str, Any]]:
     """Every configuration entry whose key contains ``seed`` (at any depth), as dotted paths."""
     out: list[dict[str, Any]] = []
@@ -272,9 +324,15 @@ def collect_provenance(
     config: Mapping[str, Any],
     manifest: str | Path,
     benchmark_dir: str | Path,
+    inputs: Mapping[str, str | Path] | None = None,
 ) -> dict[str, Any]:
-    """Everything the Provenance section shows, as plain data."""
+    """Everything the Provenance section shows, as plain data.
+
+    ``content`` (:func:`content_hashes` of ``inputs``, the report's declared inputs) is the
+    reproducible part; the rest is measured (times, machine, checkout) and may differ by run.
+    """
     return {
+        "content": content_hashes(inputs, repo_root, manifest) if inputs is not None else None,
         "generated_utc": generation_time().isoformat(),
         "git": git_info(repo_root),
         "config_yaml": yaml.safe_dump(

@@ -24,6 +24,7 @@ rule report:
     output:
         html=f"{RESULTS}/report/report.html",
         pdf=f"{RESULTS}/report/report.pdf",
+        content=f"{RESULTS}/report/content.sha256",
     params:
         # The resolved configuration is printed in the report, so any change re-renders it.
         config=config,

@@ -8,7 +8,8 @@ import logging
 import sys
 from pathlib import Path
 
-from sim.io import log_to_file
+from sim.io import atomic_path, log_to_file
+from sim.reporting.provenance import content_hashes
 from sim.reporting.registry import report_inputs
 from sim.reporting.render import render_report
 
@@ -30,6 +31,11 @@ def main(smk) -> None:
     except Exception:
         log.exception("report rendering failed")
         raise
+    # the reproducible part: sha256sum listing of every table and figure shown (and the data)
+    content = content_hashes(declared, Path.cwd(), declared["provenance__manifest"])
+    with atomic_path(smk.output.content) as tmp:
+        tmp.write_text(content["listing"], encoding="utf-8")
+    log.info("content digest %s (%d files)", content["digest"], len(content["files"]))
     log.info(
         "rendered sections %s: %d figures, %d tables -> %s, %s",
         out.sections,

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 from sim.reporting.formatting import Column, fixed, integer
 from sim.reporting.provenance import collect_provenance
-from sim.reporting.registry import BuildContext, Section
+from sim.reporting.registry import BuildContext, Section, report_inputs
 
 MAX_LISTED_CHANGES = 15  # modified files listed by name; the rest are counted
 REPORT_RULE = "report"  # workflow/rules/report.smk
+CONTENT_FILE = "content.sha256"  # beside the report: the listing of the content hashes
 
 
 def _inputs(config: dict[str, Any]) -> dict[str, str]:
@@ -23,6 +25,18 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         config=ctx.config,
         manifest=ctx.path("manifest"),
         benchmark_dir=ctx.root / ctx.config["paths"]["logs"] / "benchmarks",
+        inputs=report_inputs(ctx.config),
+    )
+    content_table = ctx.table(
+        "tab:content-hashes",
+        "SHA-256 of every table and figure this report shows and of the dataset files "
+        f"(results/report/{CONTENT_FILE}, checkable with sha256sum -c).",
+        [
+            Column("path", "File", numeric=False, css_class="code"),
+            Column("kind", "Kind", numeric=False),
+            Column("sha256", "SHA-256", numeric=False, css_class="hash"),
+        ],
+        prov["content"]["files"],
     )
     ctx.set_meta("git", prov["git"])
     ctx.set_meta("generated_utc", prov["generated_utc"].replace("T", " ").replace("+00:00", " UTC"))
@@ -101,10 +115,12 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "listed_changes": changes[:MAX_LISTED_CHANGES],
         "unlisted_changes": max(len(changes) - MAX_LISTED_CHANGES, 0),
         "dataset_table": dataset_table,
+        "content_table": content_table,
         "bench_table": bench_table,
         "machine_table": machine_table,
         "packages_table": packages_table,
         "total_wall_s": sum(b["wall_s"] for b in prov["benchmarks"]),
+        "sde": os.environ.get("SOURCE_DATE_EPOCH"),
     }
 
 
