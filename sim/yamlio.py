@@ -52,8 +52,11 @@ def read_yaml(path: str | os.PathLike[str], what: str = "YAML file") -> Any:
             f"{what} {p}: is not UTF-8 text (byte {data[exc.start]:#04x} at offset {exc.start}); "
             "a binary file?"
         ) from None
+    loader = Yaml12Loader(text)  # what yaml.safe_load does, with the YAML 1.2 float resolver
     try:
-        return yaml.load(text, Loader=Yaml12Loader)  # noqa: S506 - a SafeLoader subclass
+        return loader.get_single_data()
     except yaml.YAMLError as exc:
         msg = " ".join(str(exc).split())
         raise YamlFileError(f"{what} {p}: invalid YAML: {msg}") from None
+    finally:
+        loader.dispose()
