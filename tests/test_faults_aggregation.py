@@ -84,6 +84,7 @@ def _row(p) -> dict:
     row = dict.fromkeys(ROW_COLUMNS, nan)
     row.update(
         key=p.key, platform=p.platform, payload_kg=p.payload_kg, speed_ms=p.speed_ms,
+        parameter_set=p.parameter_set,
         temperature_c=s.temperature_c, relative_humidity_pct=s.relative_humidity_pct,
         wind_along_ms=s.wind_along_ms, wind_cross_ms=s.wind_cross_ms,
         turbulence_sigma_ms=s.turbulence_sigma_ms, draw=p.draw, seed=seed_from_key(p.key),

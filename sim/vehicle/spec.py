@@ -42,6 +42,7 @@ __all__ = [
     "PlatformError",
     "PlatformSpec",
     "RotorAeroSpec",
+    "add_platform_dir",
     "available_platforms",
     "is_platform_name",
     "load_platform",
@@ -320,6 +321,18 @@ def is_platform_name(text: str) -> bool:
     return bool(_NAME.match(text))
 
 
+#: Further folders searched for platform names after PLATFORM_DIR (e.g. the pipeline's generated
+#: realistic parameter sets, RESOURCES/platforms); see :func:`add_platform_dir`.
+EXTRA_PLATFORM_DIRS: list[pathlib.Path] = []
+
+
+def add_platform_dir(path: str | pathlib.Path) -> None:
+    """Search ``path`` for platform names too (after the shipped platforms)."""
+    p = pathlib.Path(path)
+    if p not in EXTRA_PLATFORM_DIRS:
+        EXTRA_PLATFORM_DIRS.append(p)
+
+
 def _resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
     """A :class:`pathlib.Path` is always a file; a string is a name when it looks like one
     (:func:`is_platform_name`), otherwise a file (``x.bin`` is a file, not a name)."""
@@ -329,6 +342,9 @@ def _resolve(name_or_path: str | pathlib.Path) -> pathlib.Path:
             raise PlatformError(f"platform file {p} does not exist")
         return p
     cand = PLATFORM_DIR / f"{p.name}.yaml"
+    for d in EXTRA_PLATFORM_DIRS:
+        if not cand.is_file():
+            cand = d / f"{p.name}.yaml"
     if not cand.is_file():
         raise PlatformError(
             f"unknown platform {str(name_or_path)!r}; known platforms: "

@@ -6,12 +6,14 @@ The Monte Carlo draws and the extended optimum come from rules exp2_parameter_mc
 import logging
 import sys
 
+import pandas as pd
 import yaml
 
 from sim.experiments.exp23.aggregate import concat_batches
 from sim.experiments.exp23.exp2 import exp2_tables
 from sim.io import log_to_file
 from sim.tables import read_table, write_table
+from sim.vehicle.spec import add_platform_dir
 
 
 def main(smk) -> None:
@@ -22,7 +24,12 @@ def main(smk) -> None:
         paper = yaml.safe_load(fh)
     draws = read_table(smk.input.draws, "exp2_parameter_mc")
     ext = read_table(smk.input.extended, "exp2_extended")
-    out = exp2_tables(sim, smk.params.cfg, paper, draws, ext)
+    add_platform_dir(smk.params.realistic["dir"])
+    beyond = pd.concat([pd.read_csv(p) for p in smk.input.beyond], ignore_index=True)
+    form = pd.read_csv(smk.input.model_form)
+    out = exp2_tables(
+        sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond, form
+    )
     write_table(sim, smk.output.points, "exp23_points")
     for name in ("speed_curves", "table4", "quasi_steady_check"):
         write_table(out[name], getattr(smk.output, name), f"exp2_{name}")

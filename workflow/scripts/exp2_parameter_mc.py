@@ -13,6 +13,9 @@ def main(smk) -> None:
     """Write the energy draws (case, model, draw, speed) of the parameter Monte Carlo."""
     log_to_file(smk.log[0])
     sim = concat_batches([read_table(p, "exp23_points") for p in smk.input.batches])
+    # the paper set only: the realistic set's uncertainty is its model-form spread
+    if "parameter_set" in sim:
+        sim = sim[sim["parameter_set"] == "paper"]
     draws = parameter_mc_curves(sim, smk.params.cfg)
     write_table(draws, smk.output.draws, "exp2_parameter_mc")
     logging.info("%d draws x speeds x cases x models", len(draws))
