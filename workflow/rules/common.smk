@@ -10,6 +10,24 @@ RESULTS = config["paths"]["results"]
 LOGS = config["paths"]["logs"]
 ENV = "../../envs/pipeline.yaml"
 
+# Checks JSON schema cannot express (platform names, payload capability, speed limits), before
+# any job: one error naming the configuration key (sim/config_checks.py).
+from sim.config_checks import check_config
+
+check_config(config)
+
+# Resume after an interrupt: a killed run's locks are removed when no other Snakemake process
+# works here (sim/workflow_state.py); incomplete jobs are rerun (profiles/default).
+import sys
+
+from sim.workflow_state import clear_stale_locks
+
+if clear_stale_locks():
+    print(
+        "uav-energy: removed the stale locks of an interrupted run (no other Snakemake "
+        "process works in this directory)",
+        file=sys.stderr,
+    )
 
 # Realistic parameter sets (rule transfer_platforms, workflow/rules/transfer.smk): one platform
 # file per platform of Experiments 2-3 and physics variant of Experiment 1; the closed-loop
