@@ -28,6 +28,7 @@ __all__ = [
     "PHASE_CODE",
     "TAKEOFF",
     "FlightProfile",
+    "Piece",
     "Trajectory",
     "TrajectoryBuilder",
     "positive",
@@ -72,6 +73,22 @@ class FlightProfile:
     def __post_init__(self) -> None:
         for k, v in self.__dict__.items():
             positive(f"FlightProfile.{k}", v)
+
+
+@dataclass(frozen=True)
+class Piece:
+    """A constant-acceleration interval of a trajectory's set-points (world ENU).
+
+    Over ``0 <= tau < duration`` the set-point is ``p0 + v0 tau + accel tau^2 / 2`` with
+    velocity ``v0 + accel tau``, in phase ``phase`` (an index of :data:`PHASES`).
+    """
+
+    t0: float
+    duration: float
+    p0: tuple[float, float, float]
+    v0: tuple[float, float, float]
+    accel: tuple[float, float, float]
+    phase: int
 
 
 @dataclass(frozen=True)
@@ -170,6 +187,35 @@ class Trajectory:
             )
             for s, lab in zip(segments, labels, strict=True)
         ]
+
+    def pieces(self) -> tuple[Piece, ...]:
+        """The set-points as constant-acceleration :class:`Piece` s, in time order, up to
+        ``end_time`` (what :meth:`sample` returns, interval by interval; empty ones dropped)."""
+        out = []
+        for s in self._seg:
+            u = s.u
+            a = s.amax
+            d_a = 0.5 * a * s.t_acc * s.t_acc
+            parts = (
+                (0.0, s.t_acc, 0.0, 0.0, a, s.phases[0]),
+                (s.t_acc, s.t_dec - s.t_acc, d_a, s.vmax, 0.0, s.phases[1]),
+                (s.t_dec, s.t_end - s.t_dec, s.length - d_a, s.vmax, -a, s.phases[2]),
+            )
+            for tau0, dur, dist, vel, acc, ph in parts:
+                if dur <= 0.0:
+                    continue
+                p0 = tuple(s.p0[k] + u[k] * dist for k in range(3))
+                out.append(
+                    Piece(
+                        s.t0 + tau0,
+                        dur,
+                        p0,  # type: ignore[arg-type]
+                        (u[0] * vel, u[1] * vel, u[2] * vel),
+                        (u[0] * acc, u[1] * acc, u[2] * acc),
+                        ph,
+                    )
+                )
+        return tuple(out)
 
     def reset(self) -> None:
         """Rewind the cached segment pointer (sampling must then restart from t = 0)."""
