@@ -314,7 +314,8 @@ def test_estimate_route(tmp_path: pathlib.Path) -> None:
         ({"payload_kg": -1.0}, "payload"),
         ({"speed_ms": -3.0}, "cruise speed must be a positive"),
         ({"speed_ms": 0.0}, "cruise speed must be a positive"),
-        ({"speed_ms": 90.0}, "maximum airspeed"),
+        ({"speed_ms": 90.0}, "maximum airspeed"),  # too short a leg to reach it: commanded
+        ({"speed_ms": 90.0, "distance_m": 5000.0}, "maximum airspeed"),  # flown
         ({"environment": planner.weather(wind_speed_ms=40.0)}, "faster than m100 can fly"),
         ({"environment": planner.weather(wind_speed_ms=12.0, wind_from_deg=0.0)}, "leg 1 needs"),
         ({"altitude_m": -5.0}, "altitude"),
@@ -345,21 +346,60 @@ def test_interval_of_a_parabola() -> None:
     assert hi == pytest.approx(9.0, abs=0.01)
 
 
-def test_optimal_speed_small_grid() -> None:
+def test_optimal_speed_small_grid_closed_loop() -> None:
     calls: list[tuple[int, int]] = []
     o = planner.optimal_speed(
         "m100", 0.0, distance_m=300.0, altitude_m=10.0, speed_ms=5.0,
         speeds_ms=[3.0, 6.0, 9.0, 12.0, 15.0], workers=1, calibration=False,
-        progress=lambda d, n: calls.append((d, n)),
+        progress=lambda d, n: calls.append((d, n)), model="closed_loop",
     )  # fmt: skip
     assert calls[-1] == (6, 6)  # 5 grid speeds + the user's speed
+    assert o.model == "closed_loop" and "spline" in o.method
+    assert o.speeds_ms == (3.0, 6.0, 9.0, 12.0, 15.0)
     assert 3.0 <= o.v_opt_ms <= 15.0
     assert o.e_min_wh <= min(o.energies_wh) + 1e-9
     lo, hi = o.interval_ms
     assert lo <= o.v_opt_ms <= hi
     assert o.user_energy_wh >= o.e_min_wh and o.user_penalty >= 0.0
     assert o.estimate_at_opt.speed_ms == pytest.approx(o.v_opt_ms)
+    assert o.estimate_at_opt.model == "closed_loop"
     json.dumps(o.to_dict(), allow_nan=False)
+
+
+def test_optimal_speed_quasi_steady_is_the_minimum_of_the_model() -> None:
+    from sim.planner.optimal import scan_speeds
+
+    kw = {"distance_m": 4000.0, "calibration": False, "environment": planner.weather(4.0, 0.0)}
+    grid = [3.0, 6.0, 9.0, 12.0, 15.0]
+    o = planner.optimal_speed("m100", 0.5, speed_ms=7.0, speeds_ms=grid, **kw)
+    assert o.model == "quasi_steady" and o.speeds_ms == tuple(scan_speeds(grid))
+    assert o.speeds_ms[0] == 3.0 and o.speeds_ms[-1] == 15.0 and 9.0 in o.speeds_ms
+    assert o.interior and 3.0 < o.v_opt_ms < 15.0
+
+    def energy(v: float) -> float:
+        return planner.estimate("m100", 0.5, speed_ms=v, **kw).energy_wh
+
+    # a true minimum of the model's energy (bounded minimisation to 1 mm/s)
+    assert energy(o.v_opt_ms) == pytest.approx(o.e_min_wh, rel=1e-12)
+    assert energy(o.v_opt_ms - 0.05) > o.e_min_wh < energy(o.v_opt_ms + 0.05)
+    assert o.e_min_wh <= np.nanmin(o.energies_wh)
+    # an interval end inside the range sits on the tolerance (root finding on the same
+    # energy); here the upper end is the range's edge, still within the tolerance
+    lo, hi = o.interval_ms
+    assert 3.0 < lo < o.v_opt_ms < hi == 15.0
+    assert energy(lo) == pytest.approx(o.e_min_wh * (1 + o.tolerance), rel=1e-5)
+    assert energy(hi) < o.e_min_wh * (1 + o.tolerance)
+    assert o.user_energy_wh == pytest.approx(energy(7.0))
+    assert o.estimate_at_opt.speed_ms == pytest.approx(o.v_opt_ms)
+
+
+def test_optimal_speed_marks_speeds_that_do_not_complete() -> None:
+    o = planner.optimal_speed("iris", 0.5, distance_m=9000.0, calibration=False)
+    e = np.array(o.energies_wh)
+    slow = [v for v, x in zip(o.speeds_ms, e, strict=True) if not np.isfinite(x)]
+    assert slow and max(slow) < o.v_opt_ms  # the slow speeds run out of battery
+    assert all("battery depleted" in o.failed[f"{v:g}"] for v in slow)
+    assert not any(ok for ok, x in zip(o.reserve_ok, e, strict=True) if not np.isfinite(x))
 
 
 def test_optimal_speed_bad_grid() -> None:

@@ -54,43 +54,78 @@ file::
 Unknown fields, non-numeric values or out-of-range results raise :class:`PlannerError`.
 """
 
-from sim.planner.api import endurance, estimate, max_range
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
 from sim.planner.base import (
     CALIBRATION_ENV_VAR,
+    CLOSED_LOOP,
     DEFAULT_ALTITUDE_M,
     DEFAULT_CALIBRATION_TEMPLATE,
     DEFAULT_INTERVAL_TOLERANCE,
+    DEFAULT_MODEL,
     DEFAULT_RESERVE_FRACTION,
     DEFAULT_SPEED_GRID_MS,
+    MODELS,
+    QUASI_STEADY,
     PlannerError,
 )
-from sim.planner.optimal import optimal_speed
-from sim.planner.platforms import PlatformInfo, ResolvedPlatform, list_platforms, resolve_platform
-from sim.planner.results import Endurance, Estimate, OptimalSpeed, Range
-from sim.planner.routes import Route, load_route
-from sim.planner.weather import weather
+from sim.planner.weather import weather  # cheap; eager so the name is not the submodule
+
+# public name -> the submodule that defines it; imported on first use, so that
+# ``from sim import planner`` costs nothing until a planner function is called (the command
+# line's --help and argument errors must not load numpy, numba or MuJoCo)
+_LAZY = {
+    "endurance": "api",
+    "estimate": "api",
+    "max_range": "api",
+    "optimal_speed": "optimal",
+    "PlatformInfo": "platforms",
+    "ResolvedPlatform": "platforms",
+    "list_platforms": "platforms",
+    "resolve_platform": "platforms",
+    "Endurance": "results",
+    "Estimate": "results",
+    "OptimalSpeed": "results",
+    "Range": "results",
+    "Trace": "results",
+    "Route": "routes",
+    "load_route": "routes",
+    "WindProfile": "weather",
+    "load_wind_file": "weather",
+    "estimate_many": "bulk",
+    "read_missions": "bulk",
+    "write_answers": "bulk",
+    "plot_mission": "plots",
+    "plot_speed_curve": "plots",
+}
 
 __all__ = [
     "CALIBRATION_ENV_VAR",
+    "CLOSED_LOOP",
     "DEFAULT_ALTITUDE_M",
     "DEFAULT_CALIBRATION_TEMPLATE",
     "DEFAULT_INTERVAL_TOLERANCE",
+    "DEFAULT_MODEL",
     "DEFAULT_RESERVE_FRACTION",
     "DEFAULT_SPEED_GRID_MS",
-    "Endurance",
-    "Estimate",
-    "OptimalSpeed",
+    "MODELS",
+    "QUASI_STEADY",
     "PlannerError",
-    "PlatformInfo",
-    "Range",
-    "ResolvedPlatform",
-    "Route",
-    "endurance",
-    "estimate",
-    "list_platforms",
-    "load_route",
-    "max_range",
-    "optimal_speed",
-    "resolve_platform",
     "weather",
+    *sorted(_LAZY),
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f"sim.planner.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'sim.planner' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})

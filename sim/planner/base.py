@@ -1,4 +1,7 @@
-"""Planner defaults, its error type and small helpers shared by its modules."""
+"""Planner defaults, its error type and small helpers shared by its modules.
+
+Imports nothing heavy (no numpy): the command line reads its option defaults from here.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +9,7 @@ import math
 import pathlib
 from typing import Any
 
+#: Default battery reserve at landing, a fraction of the charge (20 %: common multirotor
 #: operator planning practice; configurable everywhere via ``reserve_fraction``).
 DEFAULT_RESERVE_FRACTION = 0.20
 #: Default speed grid for the optimum: Choi (2026) sec. 2.3, 2-16 m/s in 1 m/s increments.
@@ -25,8 +29,19 @@ DEFAULT_ALTITUDE_M = 50.0
 #: (figure of merit < 0.8 and motor/ESC losses), so the battery empties well before this; the
 #: bound only sizes the log buffer and stops a run that could never end.
 ENDURANCE_TIME_BOUND_FACTOR = 3.0
-#: Points of the fine grid on which the spline interval is evaluated.
+#: Points of the fine grid on which the spline interval is evaluated (closed-loop optimum).
 INTERVAL_GRID_POINTS = 2001
+#: The planner's models: the quasi-steady mission model (default, milliseconds per mission,
+#: :mod:`sim.planner.qs_mission`) and the MuJoCo closed loop (:mod:`sim.planner.closed_loop`).
+QUASI_STEADY = "quasi_steady"
+CLOSED_LOOP = "closed_loop"
+MODELS: tuple[str, ...] = (QUASI_STEADY, CLOSED_LOOP)
+DEFAULT_MODEL = QUASI_STEADY
+#: Step of the quasi-steady optimal-speed scan (m/s) over the range of the speed grid; the
+#: bounded minimisation then refines the best scan point to ``OPTIMUM_XTOL_MS``.
+SCAN_STEP_MS = 0.25
+#: Absolute tolerance (m/s) of the bounded minimisation of the quasi-steady optimum.
+OPTIMUM_XTOL_MS = 1e-3
 
 REPO_ROOT = pathlib.Path(__file__).resolve().parents[2]
 

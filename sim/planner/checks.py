@@ -5,12 +5,41 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
+from sim.flight.mission import PHASE_CODE, PHASES
 from sim.physics.atmosphere import Environment
+from sim.physics.quasi_steady import max_level_airspeed
 from sim.planner.base import PlannerError
-from sim.planner.platforms import max_airspeed_ms
-from sim.vehicle.spec import (
-    PlatformSpec,
-)
+from sim.planner.qs_mission import PowerTimeline
+from sim.vehicle.spec import PlatformSpec
+
+#: Upper bound of the maximum-airspeed search (m/s), far above any multirotor's speed.
+MAX_AIRSPEED_SEARCH_MS = 200.0
+
+
+def max_airspeed_ms(
+    spec: PlatformSpec,
+    payload_kg: float = 0.0,
+    env: Environment | None = None,
+    height_m: float = 0.0,
+) -> float:
+    """Largest steady level airspeed (m/s) within the tilt and thrust limits at ``height_m``.
+
+    :func:`sim.physics.quasi_steady.max_level_airspeed` (trim with rotor H-force) searched up to
+    :data:`MAX_AIRSPEED_SEARCH_MS`; ``env`` defaults to :class:`Environment` (25 C, 50 % RH).
+    """
+    env = env if env is not None else Environment()
+    return max_level_airspeed(spec, payload_kg, env, height_m, MAX_AIRSPEED_SEARCH_MS)[0]
+
+
+def check_payload_drag(area_m2: float) -> float:
+    """The parcel drag area checked: finite, >= 0 and below 1 m^2 (a unit mistake beyond)."""
+    if isinstance(area_m2, bool) or not (
+        isinstance(area_m2, int | float) and math.isfinite(area_m2) and 0.0 <= area_m2 < 1.0
+    ):
+        raise PlannerError(f"payload drag area must be within [0, 1) m^2, got {area_m2}")
+    return float(area_m2)
 
 
 def check_payload(spec: PlatformSpec, payload_kg: float) -> float:
@@ -44,6 +73,17 @@ def check_speed(speed_ms: float) -> None:
         raise PlannerError(f"cruise speed must be a positive number of m/s, got {speed_ms:g}")
 
 
+def check_station(spec: PlatformSpec, payload_kg: float, env: Environment) -> None:
+    """The constant wind is slower than the platform's maximum airspeed (it can hover in it)."""
+    vmax = max_airspeed_ms(spec, payload_kg, env)
+    w = math.hypot(env.wind_enu_ms[0], env.wind_enu_ms[1])
+    if w >= vmax:
+        raise PlannerError(
+            f"wind {w:g} m/s is faster than {spec.name} can fly against (maximum airspeed "
+            f"about {vmax:.1f} m/s)"
+        )
+
+
 def check_legs(
     spec: PlatformSpec,
     payload_kg: float,
@@ -73,3 +113,57 @@ def check_legs(
                 f"leg {k + 1} needs {air:.1f} m/s airspeed against the wind at {speed_ms:g} m/s "
                 f"ground speed, beyond {spec.name}'s maximum of about {vmax:.1f} m/s"
             )
+
+
+def check_steady_trim(
+    spec: PlatformSpec,
+    payload_kg: float,
+    env: Environment,
+    speed_ms: float,
+    max_wind_ms: float,
+    timeline: PowerTimeline,
+) -> None:
+    """Every constant-velocity piece of a quasi-steady flight trims within the platform's tilt
+    and thrust limits (the quasi-steady counterpart of :func:`check_legs`: the trim of the
+    piece actually flown, in its wind, at its height; so a tailwind may carry the vehicle
+    faster over the ground than its maximum airspeed).  A flight whose legs are too short to
+    reach the commanded ``speed_ms`` must still command a speed within the platform's
+    maximum airspeed.
+
+    The message names what is beyond the limits like :func:`check_legs`: the cruise speed
+    itself, the wind, or the airspeed of the first leg that needs too much.
+    """
+    tilt_max = math.radians(spec.max_tilt_deg)
+    ok = (timeline.tilt_rad <= tilt_max) & (
+        timeline.thrust_per_rotor_n <= spec.max_thrust_per_rotor_n
+    )
+    cruise = timeline.steady & (timeline.phase == PHASE_CODE["cruise"])
+    bad = np.nonzero(timeline.steady & ~ok)[0]
+    if bad.size == 0 and (speed_ms <= 0.0 or np.any(cruise)):
+        return
+    vmax = max_airspeed_ms(spec, payload_kg, env)
+    if speed_ms > vmax and (bad.size > 0 or not np.any(cruise)):
+        raise PlannerError(
+            f"cruise speed {speed_ms:g} m/s is beyond {spec.name}'s maximum airspeed of about "
+            f"{vmax:.1f} m/s"
+        )
+    if bad.size == 0:
+        return
+    k = int(bad[0])
+    if max_wind_ms >= vmax:
+        raise PlannerError(
+            f"wind {max_wind_ms:g} m/s is faster than {spec.name} can fly against (maximum "
+            f"airspeed about {vmax:.1f} m/s)"
+        )
+    air = float(timeline.airspeed_ms[k])
+    if cruise[k]:
+        leg = int(np.sum(cruise[: k + 1]))
+        raise PlannerError(
+            f"leg {leg} needs {air:.1f} m/s airspeed against the wind at {speed_ms:g} m/s "
+            f"ground speed, beyond {spec.name}'s maximum of about {vmax:.1f} m/s"
+        )
+    raise PlannerError(
+        f"the {PHASES[int(timeline.phase[k])]} at {float(timeline.t0_s[k]):.0f} s needs "
+        f"{air:.1f} m/s airspeed in the wind, beyond {spec.name}'s limits (maximum level "
+        f"airspeed about {vmax:.1f} m/s)"
+    )

@@ -1,4 +1,19 @@
-"""Energy-optimal cruise speed: simulate a speed grid, fit a cubic spline, minimise."""
+"""Energy-optimal cruise speed, by either of the planner's models.
+
+Quasi-steady model (default): a dense scan of the mission energy over the range of the speed
+grid (every ``SCAN_STEP_MS`` and every grid speed, all missions in one array call), then a
+bounded minimisation (``scipy.optimize.minimize_scalar``) of the model's energy around the best
+scan speed, to ``OPTIMUM_XTOL_MS``; the interval within the tolerance is bracketed on the scan
+and its ends found by root finding (``scipy.optimize.brentq``) on the same energy.  No spline:
+the model itself is minimised.
+
+Closed loop: every grid speed is flown in MuJoCo, a cubic spline through the energies is
+minimised (:func:`sim.analysis.stats.spline_optimum`), the interval read on the spline.
+
+Speeds beyond the platform's capability in this wind and flights that do not complete (battery
+depleted) are excluded from the optimum and reported in ``failed``; ``reserve_ok`` marks the
+speeds whose flight lands with the reserve.
+"""
 
 from __future__ import annotations
 
@@ -8,45 +23,37 @@ import os
 from collections.abc import Callable, Sequence
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
-from sim.analysis.stats import spline_optimum
-from sim.flight.mission import Mission
-from sim.flight.runner import simulate
-from sim.parallel import map_processes
 from sim.physics.atmosphere import Environment
-from sim.planner.api import estimate, prepare
+from sim.physics.constants import J_PER_WH
+from sim.planner import qs_flight
+from sim.planner.api import answer
 from sim.planner.base import (
     DEFAULT_ALTITUDE_M,
     DEFAULT_INTERVAL_TOLERANCE,
+    DEFAULT_MODEL,
     DEFAULT_RESERVE_FRACTION,
     DEFAULT_SPEED_GRID_MS,
     INTERVAL_GRID_POINTS,
+    OPTIMUM_XTOL_MS,
+    QUASI_STEADY,
+    SCAN_STEP_MS,
     PlannerError,
-    one_line,
 )
-from sim.planner.checks import check_altitude, check_legs, check_speed
-from sim.planner.results import OptimalSpeed
+from sim.planner.checks import check_legs, check_speed
+from sim.planner.request import CalibrationLike, PlatformLike, Request, WindLike, request
+from sim.planner.results import Estimate, OptimalSpeed
 from sim.planner.routes import Route, build_mission, load_route
-from sim.vehicle.spec import (
-    PlatformError,
-    PlatformSpec,
-)
 
-
-def _worker(args: tuple[PlatformSpec, Mission, Environment, int, float]) -> tuple[float, str]:
-    spec, mission, env, seed, payload = args
-    try:
-        r = simulate(spec, mission, env, seed=seed, payload_kg=payload)
-    except (ValueError, PlatformError) as exc:
-        return math.nan, one_line(exc)
-    return (float(r.energy_wh), "ok") if r.success else (math.nan, r.reason)
+__all__ = ["optimal_speed", "scan_speeds", "speed_interval"]
 
 
 def speed_interval(
     speeds: np.ndarray, energies: np.ndarray, v_opt: float, e_min: float, tol: float, bc: str
 ) -> tuple[float, float]:
     """(low, high) speeds around ``v_opt`` whose spline energy is within ``tol`` of ``e_min``."""
+    from scipy.interpolate import CubicSpline
+
     ok = np.isfinite(energies)
     s, e = speeds[ok], energies[ok]
     spline = CubicSpline(s, e, bc_type=bc)  # same spline as spline_optimum
@@ -62,8 +69,23 @@ def speed_interval(
     return float(grid[lo]), float(grid[hi])
 
 
+def scan_speeds(grid: Sequence[float]) -> list[float]:
+    """The quasi-steady scan: every ``SCAN_STEP_MS`` from the grid's lowest to its highest
+    speed, and the grid speeds themselves."""
+    lo, hi = min(grid), max(grid)
+    n = math.floor((hi - lo) / SCAN_STEP_MS + 1e-9)
+    return sorted({*(round(lo + i * SCAN_STEP_MS, 9) for i in range(n + 1)), *grid})
+
+
+def _energy_wh(req: Request) -> float:
+    """The quasi-steady mission energy of ``req`` (no battery: the energy does not need it)."""
+    p = qs_flight.plan(req.spec, req.payload_kg, req.mission, req.env, req.wind)
+    tl = qs_flight.power_timelines(req.spec, [p])[0]
+    return float(np.sum(tl.power_w * tl.dt_s) / J_PER_WH)
+
+
 def optimal_speed(
-    platform: str | os.PathLike[str] | PlatformSpec,
+    platform: PlatformLike,
     payload_kg: float = 0.0,
     *,
     distance_m: float | None = None,
@@ -73,27 +95,27 @@ def optimal_speed(
     altitude_m: float = DEFAULT_ALTITUDE_M,
     heading_deg: float = 0.0,
     environment: Environment | None = None,
+    wind: WindLike = None,
     seed: int = 0,
     reserve_fraction: float = DEFAULT_RESERVE_FRACTION,
     tolerance: float = DEFAULT_INTERVAL_TOLERANCE,
     workers: int | None = None,
-    calibration: str | os.PathLike[str] | bool | None = None,
+    calibration: CalibrationLike = None,
+    payload_drag_area_m2: float | None = None,
+    model: str = DEFAULT_MODEL,
     progress: Callable[[int, int], None] | None = None,
 ) -> OptimalSpeed:
-    """Energy-optimal cruise speed: simulate every grid speed, fit a cubic spline, minimise.
+    """Energy-optimal cruise speed of a mission and the speeds within ``tolerance`` of it.
 
-    Grid speeds whose flight fails (battery depleted, divergence) are excluded from the
-    spline; grid speeds beyond the platform's airspeed capability in this wind are rejected
-    up front.  ``speed_ms`` (the user's speed) is simulated too so the penalty of flying it
-    can be reported.  ``progress(done, total)`` is called after each simulation.
+    ``speeds_ms``: the closed loop flies these speeds; the quasi-steady model scans their
+    range densely (module docstring).  ``speed_ms`` (the user's speed) is evaluated too, so
+    the penalty of flying it can be reported.  ``progress(done, total)`` is called as the
+    work proceeds; ``workers`` processes fly the closed loop's grid.
 
     Raises:
-        PlannerError: bad inputs, fewer than 4 grid speeds, or fewer than 4 successful ones.
+        PlannerError: bad inputs, fewer than 4 grid speeds, or too few speeds that complete
+            the mission (4 for the closed loop's spline, 3 for the quasi-steady minimisation).
     """
-    rp, payload, env, reserve = prepare(
-        platform, payload_kg, environment, reserve_fraction, calibration
-    )
-    alt = check_altitude(altitude_m)
     if route is not None and not isinstance(route, Route):
         route = load_route(route)
     if not math.isfinite(tolerance) or not 0.0 < tolerance < 1.0:
@@ -103,57 +125,163 @@ def optimal_speed(
         raise PlannerError(f"the speed grid needs at least 4 distinct speeds, got {len(grid)}")
     for v in [*grid, speed_ms]:
         check_speed(v)
-    _, dist, units = build_mission(grid[0], alt, distance_m, route, heading_deg)
-    for v in [*grid, speed_ms]:
-        check_legs(rp.spec, payload, env, v, units)
-    all_speeds = [*grid, *([] if float(speed_ms) in grid else [float(speed_ms)])]
-    tasks = [
-        (rp.spec, build_mission(v, alt, distance_m, route, heading_deg)[0], env, seed, payload)
-        for v in all_speeds
-    ]
-    n_workers = workers if workers is not None else (os.cpu_count() or 1)
-    results = map_processes(_worker, tasks, n_workers, progress)
-    by_speed = dict(zip(all_speeds, results, strict=True))
-    energies = np.array([by_speed[v][0] for v in grid])
-    failed = {f"{v:g}": by_speed[v][1] for v in grid if not math.isfinite(by_speed[v][0])}
-    if int(np.sum(np.isfinite(energies))) < 4:
+    req = request(
+        platform, payload_kg, distance_m=distance_m, route=route, speed_ms=speed_ms,
+        altitude_m=altitude_m, heading_deg=heading_deg, environment=environment, wind=wind,
+        seed=seed, reserve_fraction=reserve_fraction, calibration=calibration,
+        payload_drag_area_m2=payload_drag_area_m2, model=model,
+    )  # fmt: skip
+    alt = float(altitude_m)  # checked by request(); a route's heights take precedence
+
+    def at(v: float) -> Request:
+        m = build_mission(v, alt, distance_m, route, heading_deg)[0]
+        return dataclasses.replace(req, mission=m, speed_ms=float(v))
+
+    if req.model == QUASI_STEADY:
+        return _optimal_qs(req, at, grid, tolerance, progress)
+    return _optimal_cl(req, at, grid, tolerance, workers, progress)
+
+
+def _result(
+    req: Request,
+    speeds: Sequence[float],
+    ests: Sequence[Estimate | PlannerError],
+    v_opt: float,
+    e_min: float,
+    interior: bool,
+    interval: tuple[float, float],
+    tolerance: float,
+    user: Estimate | PlannerError,
+    est_opt: Estimate,
+    method: str,
+) -> OptimalSpeed:
+    energies = [e.energy_wh if isinstance(e, Estimate) and e.completed else math.nan for e in ests]
+    failed = {
+        f"{v:g}": (str(e) if isinstance(e, PlannerError) else e.reason)
+        for v, e in zip(speeds, ests, strict=True)
+        if not (isinstance(e, Estimate) and e.completed)
+    }
+    user_e = user.energy_wh if isinstance(user, Estimate) and user.completed else math.nan
+    rp = req.rp
+    return OptimalSpeed(
+        platform=req.spec.name,
+        parameter_source=rp.parameter_source,
+        payload_kg=req.payload_kg,
+        distance_m=req.distance_m,
+        v_opt_ms=float(v_opt),
+        e_min_wh=float(e_min),
+        interior=bool(interior),
+        interval_ms=interval,
+        tolerance=float(tolerance),
+        user_speed_ms=req.speed_ms,
+        user_energy_wh=float(user_e),
+        user_penalty=float(user_e / e_min - 1.0),
+        speeds_ms=tuple(float(v) for v in speeds),
+        energies_wh=tuple(float(e) for e in energies),
+        reserve_ok=tuple(isinstance(e, Estimate) and e.feasible for e in ests),
+        failed=failed,
+        estimate_at_opt=est_opt,
+        model=est_opt.model,
+        method=method,
+        payload_drag_area_m2=rp.payload_drag_area_m2,
+        payload_drag_source=rp.payload_drag_source,
+    )
+
+
+def _optimal_qs(
+    req: Request,
+    at: Callable[[float], Request],
+    grid: Sequence[float],
+    tolerance: float,
+    progress: Callable[[int, int], None] | None,
+) -> OptimalSpeed:
+    from scipy.optimize import brentq, minimize_scalar
+
+    speeds = scan_speeds(grid)
+    reqs = [at(v) for v in [*speeds, req.speed_ms]]
+    ests = qs_flight.estimates(reqs)
+    scan, user = ests[:-1], ests[-1]
+    if progress is not None:
+        progress(len(reqs), len(reqs))
+    s = np.array(speeds)
+    e = np.array(
+        [x.energy_wh if isinstance(x, Estimate) and x.completed else math.nan for x in scan]
+    )
+    ok = np.nonzero(np.isfinite(e))[0]
+    if ok.size < 3:
+        reasons = "; ".join(
+            f"{v:g} m/s: {x if isinstance(x, PlannerError) else x.reason}"
+            for v, x in zip(speeds, scan, strict=True)
+            if not (isinstance(x, Estimate) and x.completed)
+        )
         raise PlannerError(
-            f"only {int(np.sum(np.isfinite(energies)))} of {len(grid)} grid speeds completed "
-            f"the mission; at least 4 are needed for the spline (failures: "
-            + "; ".join(f"{k} m/s: {v}" for k, v in failed.items())
-            + ")"
+            f"only {ok.size} of {len(speeds)} scanned speeds complete the mission; at least 3 "
+            f"are needed (failures: {reasons})"
+        )
+    k = int(ok[np.argmin(e[ok])])
+    interior = bool(ok[0] < k < ok[-1])
+
+    def energy(v: float) -> float:
+        return _energy_wh(at(v))
+
+    if interior:
+        r = minimize_scalar(energy, bounds=(s[k - 1], s[k + 1]), method="bounded",
+                            options={"xatol": OPTIMUM_XTOL_MS})  # fmt: skip
+        v_opt, e_min = (float(r.x), float(r.fun)) if r.fun <= e[k] else (s[k], e[k])
+    else:
+        v_opt, e_min = float(s[k]), float(e[k])
+    thr = e_min * (1.0 + tolerance)
+
+    def edge(step: int) -> float:
+        i = k
+        while 0 <= i + step < len(s) and np.isfinite(e[i + step]) and e[i + step] <= thr:
+            i += step
+        j = i + step
+        if not (0 <= j < len(s) and np.isfinite(e[j])):
+            return float(s[i])
+        a, b = sorted((float(s[i]), float(s[j])))
+        return float(brentq(lambda v: energy(v) - thr, a, b, xtol=OPTIMUM_XTOL_MS))
+
+    lo, hi = edge(-1), edge(+1)
+    lo, hi = min(lo, v_opt), max(hi, v_opt)
+    est = answer(at(v_opt), keep_trace=False)
+    return _result(req, speeds, scan, v_opt, e_min, interior, (lo, hi), tolerance, user, est,
+                   "quasi-steady scan + bounded minimisation")  # fmt: skip
+
+
+def _optimal_cl(
+    req: Request,
+    at: Callable[[float], Request],
+    grid: Sequence[float],
+    tolerance: float,
+    workers: int | None,
+    progress: Callable[[int, int], None] | None,
+) -> OptimalSpeed:
+    from sim.analysis.stats import spline_optimum
+    from sim.planner import closed_loop
+
+    for v in [*grid, req.speed_ms]:
+        check_legs(req.spec, req.payload_kg, req.env, v, req.units)
+    all_speeds = [*grid, *([] if req.speed_ms in grid else [req.speed_ms])]
+    n_workers = workers if workers is not None else (os.cpu_count() or 1)
+    ests = closed_loop.answer_many([at(v) for v in all_speeds], n_workers, progress)
+    energies = np.array(
+        [e.energy_wh if isinstance(e, Estimate) and e.completed else math.nan for e in ests]
+    )[: len(grid)]
+    n_ok = int(np.sum(np.isfinite(energies)))
+    if n_ok < 4:
+        failed = "; ".join(
+            f"{v:g} m/s: {e if isinstance(e, PlannerError) else e.reason}"
+            for v, e, en in zip(grid, ests, energies, strict=False)
+            if not np.isfinite(en)
+        )
+        raise PlannerError(
+            f"only {n_ok} of {len(grid)} grid speeds completed the mission; at least 4 are "
+            f"needed for the spline (failures: {failed})"
         )
     opt = spline_optimum(np.array(grid), energies)
     lo, hi = speed_interval(np.array(grid), energies, opt.v_opt, opt.e_min, tolerance, opt.bc_type)
-    user_e = by_speed[float(speed_ms)][0]
-    est = estimate(
-        rp.spec,
-        payload,
-        distance_m=distance_m,
-        route=route,
-        speed_ms=opt.v_opt,
-        altitude_m=alt,
-        heading_deg=heading_deg,
-        environment=env,
-        seed=seed,
-        reserve_fraction=reserve,
-    )
-    est = dataclasses.replace(est, parameter_source=rp.parameter_source)
-    return OptimalSpeed(
-        platform=rp.spec.name,
-        parameter_source=rp.parameter_source,
-        payload_kg=payload,
-        distance_m=dist,
-        v_opt_ms=float(opt.v_opt),
-        e_min_wh=float(opt.e_min),
-        interior=bool(opt.interior),
-        interval_ms=(lo, hi),
-        tolerance=float(tolerance),
-        user_speed_ms=float(speed_ms),
-        user_energy_wh=float(user_e),
-        user_penalty=float(user_e / opt.e_min - 1.0),
-        speeds_ms=tuple(grid),
-        energies_wh=tuple(float(e) for e in energies),
-        failed=failed,
-        estimate_at_opt=est,
-    )
+    est = answer(at(opt.v_opt), keep_trace=False)
+    user = ests[all_speeds.index(req.speed_ms)]
+    return _result(req, grid, ests[: len(grid)], opt.v_opt, opt.e_min, opt.interior, (lo, hi),
+                   tolerance, user, est, "closed-loop grid + cubic spline")  # fmt: skip

@@ -11,8 +11,6 @@ from typing import Any
 
 import yaml
 
-from sim.physics.atmosphere import Environment
-from sim.physics.quasi_steady import max_level_airspeed
 from sim.planner.base import (
     CALIBRATION_ENV_VAR,
     DEFAULT_CALIBRATION_TEMPLATE,
@@ -21,6 +19,7 @@ from sim.planner.base import (
     one_line,
     rel_path,
 )
+from sim.planner.checks import check_payload_drag, max_airspeed_ms
 from sim.vehicle.spec import (
     PlatformError,
     PlatformSpec,
@@ -28,22 +27,33 @@ from sim.vehicle.spec import (
     load_platform,
 )
 
+#: Provenance of the parcel drag when neither the user nor a calibration gives one (the
+#: platform files have no parcel drag field).
+NO_PACKAGE_DRAG = "none given: the platform file has no parcel drag (0 m^2)"
+#: Key of the parcel's drag area in a calibration overrides file (Experiment 1 writes it).
+PACKAGE_DRAG_KEY = "package_drag_area_m2"
+
 
 @dataclass(frozen=True)
 class ResolvedPlatform:
     """A platform spec plus where its values come from.
 
     Attributes:
-        spec: the (possibly calibrated) :class:`PlatformSpec`.
+        spec: the (possibly calibrated) :class:`PlatformSpec`, without the parcel.
         parameter_source: human-readable provenance, e.g.
             ``"spec values (sim/vehicle/platforms/m100.yaml)"`` or
             ``"calibrated (results/exp1/m100_calibrated.yaml) on top of sim/vehicle/..."``.
         calibrated: True when a calibration file was applied or loaded.
+        payload_drag_area_m2: drag area of the parcel (m^2), added to the body's whenever a
+            payload is carried (:func:`with_payload_drag`).
+        payload_drag_source: where that value comes from.
     """
 
     spec: PlatformSpec
     parameter_source: str
     calibrated: bool
+    payload_drag_area_m2: float = 0.0
+    payload_drag_source: str = NO_PACKAGE_DRAG
 
 
 @dataclass(frozen=True)
@@ -67,6 +77,35 @@ class PlatformInfo:
     def to_dict(self) -> dict[str, Any]:
         """Plain-JSON dictionary."""
         return dataclasses.asdict(self)
+
+
+def with_payload_drag(spec: PlatformSpec, payload_kg: float, area_m2: float) -> PlatformSpec:
+    """``spec`` carrying a parcel of drag area ``area_m2`` when ``payload_kg > 0``.
+
+    The parcel's drag area is added to the body's (stored in ``drag_coefficient`` on the
+    unchanged frontal area, as Experiment 1's calibration does), so the closed loop and the
+    quasi-steady model both fly it.  No payload or no area: ``spec`` itself.
+    """
+    if payload_kg <= 0.0 or area_m2 <= 0.0:
+        return spec
+    cda = spec.drag_coefficient * spec.frontal_area_m2 + area_m2
+    return dataclasses.replace(spec, drag_coefficient=cda / spec.frontal_area_m2)
+
+
+def _package_drag(raw: dict[str, Any], path: pathlib.Path) -> tuple[float, str] | None:
+    """The parcel drag ``{value, source}`` of a calibration file, if it has one."""
+    if PACKAGE_DRAG_KEY not in raw:
+        return None
+    entry = raw[PACKAGE_DRAG_KEY]
+    val = entry.get("value") if isinstance(entry, dict) else entry
+    if isinstance(val, bool) or not isinstance(val, int | float):
+        raise PlannerError(f"{rel_path(path)}: {PACKAGE_DRAG_KEY} must be a number (m^2)")
+    try:
+        val = check_payload_drag(val)
+    except PlannerError as exc:
+        raise PlannerError(f"{rel_path(path)}: {PACKAGE_DRAG_KEY}: {exc}") from None
+    src = entry.get("source") if isinstance(entry, dict) else None
+    return float(val), f"calibration {rel_path(path)}" + (f": {src}" if src else "")
 
 
 def default_calibration_path(name: str) -> pathlib.Path:
@@ -97,7 +136,10 @@ def _override(obj: Any, dotted: str, value: float, path: pathlib.Path) -> Any:
     return dataclasses.replace(obj, **{head: new})
 
 
-def apply_calibration_file(spec: PlatformSpec, path: pathlib.Path) -> PlatformSpec:
+def apply_calibration_file(
+    spec: PlatformSpec, path: pathlib.Path
+) -> tuple[PlatformSpec, tuple[float, str] | None]:
+    """``spec`` with the calibration file applied, and the file's parcel drag if it has one."""
     try:
         raw = yaml.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, yaml.YAMLError) as exc:
@@ -109,7 +151,7 @@ def apply_calibration_file(spec: PlatformSpec, path: pathlib.Path) -> PlatformSp
     if "parameters" not in raw:
         # a complete platform YAML: validated by sim.vehicle.spec
         try:
-            return load_platform(path)
+            return load_platform(path), None
         except PlatformError as exc:
             raise PlannerError(one_line(exc)) from None
     plat = raw.get("platform")
@@ -134,30 +176,46 @@ def apply_calibration_file(spec: PlatformSpec, path: pathlib.Path) -> PlatformSp
     out = dataclasses.replace(out, sources=sources)
     if not out.is_feasible(0.0) or out.mass_kg <= 0.0:
         raise PlannerError(f"calibration file {rel_path(path)}: calibrated platform cannot hover")
-    return out
-
-
-#: Upper bound of the maximum-airspeed search (m/s), far above any multirotor's speed.
-MAX_AIRSPEED_SEARCH_MS = 200.0
+    return out, _package_drag(raw, path)
 
 
 def resolve_platform(
-    platform: str | os.PathLike[str] | PlatformSpec,
+    platform: str | os.PathLike[str] | PlatformSpec | ResolvedPlatform,
     calibration: str | os.PathLike[str] | bool | None = None,
+    payload_drag_area_m2: float | None = None,
 ) -> ResolvedPlatform:
     """Load a platform by name or YAML path, optionally with calibrated parameters.
 
     Args:
         platform: a name from :func:`sim.vehicle.spec.available_platforms`, a path to a platform
-            YAML file, or a ready :class:`PlatformSpec` (returned as is).
+            YAML file, a ready :class:`PlatformSpec` (used as is), or an already resolved
+            platform (returned as is, ``calibration`` ignored).
         calibration: ``None`` (default) uses the default calibration file of a named
             platform if it exists (:data:`DEFAULT_CALIBRATION_TEMPLATE`); ``False`` never
             calibrates; a path applies that file (it must exist).
+        payload_drag_area_m2: drag area of the parcel (m^2); ``None`` takes the calibration
+            file's ``package_drag_area_m2`` when the applied file has one, else 0 (the
+            platform files have none).
 
     Raises:
         PlannerError: unknown platform (lists the known ones), malformed platform YAML
-            (names file and field), or a bad calibration file.
+            (names file and field), a bad calibration file or parcel drag area.
     """
+    rp = _resolve(platform, calibration)
+    if payload_drag_area_m2 is None:
+        return rp
+    area = check_payload_drag(payload_drag_area_m2)
+    return dataclasses.replace(
+        rp, payload_drag_area_m2=area, payload_drag_source="given (--payload-drag-area-m2)"
+    )
+
+
+def _resolve(
+    platform: str | os.PathLike[str] | PlatformSpec | ResolvedPlatform,
+    calibration: str | os.PathLike[str] | bool | None,
+) -> ResolvedPlatform:
+    if isinstance(platform, ResolvedPlatform):
+        return platform
     if isinstance(platform, PlatformSpec):
         return ResolvedPlatform(platform, f"given spec ({platform.name})", False)
     p = str(platform)
@@ -183,20 +241,11 @@ def resolve_platform(
         cal = pathlib.Path(calibration)
         if not cal.is_file():
             raise PlannerError(f"calibration file {str(cal)!r} does not exist")
-    spec = apply_calibration_file(spec, cal)
-    return ResolvedPlatform(spec, f"calibrated ({rel_path(cal)}) on top of {base}", True)
-
-
-def max_airspeed_ms(
-    spec: PlatformSpec, payload_kg: float = 0.0, env: Environment | None = None
-) -> float:
-    """Largest steady level airspeed (m/s) within the tilt and thrust limits, at the ground.
-
-    :func:`sim.physics.power_chain.max_level_airspeed` (trim with rotor H-force) searched up to
-    :data:`MAX_AIRSPEED_SEARCH_MS`; ``env`` defaults to :class:`Environment` (25 C, 50 % RH).
-    """
-    env = env if env is not None else Environment()
-    return max_level_airspeed(spec, payload_kg, env, 0.0, MAX_AIRSPEED_SEARCH_MS)[0]
+    spec, package = apply_calibration_file(spec, cal)
+    src = f"calibrated ({rel_path(cal)}) on top of {base}"
+    if package is None:
+        return ResolvedPlatform(spec, src, True)
+    return ResolvedPlatform(spec, src, True, *package)
 
 
 def list_platforms() -> list[PlatformInfo]:

@@ -1,12 +1,44 @@
-"""Result types of the planner (frozen dataclasses with ``to_dict()`` for JSON)."""
+"""Result types of the planner (frozen dataclasses with ``to_dict()`` for JSON).
+
+Every result says which model answered (``model``: ``"quasi_steady"`` or ``"closed_loop"``) and
+which parcel drag was flown (``payload_drag_area_m2``, ``payload_drag_source``).
+"""
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from sim.planner.base import jsonable
+
+if TYPE_CHECKING:
+    import numpy as np
+
+
+def _plain(obj: Any, drop: tuple[str, ...] = ()) -> dict[str, Any]:
+    """``obj``'s fields as plain JSON (NaN -> None), without ``drop``."""
+    out = {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj) if f.name not in drop}
+    return jsonable({k: (v.to_dict() if hasattr(v, "to_dict") else v) for k, v in out.items()})
+
+
+@dataclass(frozen=True)
+class Trace:
+    """A flight over time, for pictures: battery power, voltage, current and charge by phase.
+
+    Attributes:
+        t_s: sample times (s); the values hold from each sample to the next (quasi-steady
+            model) or are the 10 Hz log samples (closed loop).
+        power_w, voltage_v, current_a, soc: battery terminal values and state of charge.
+        phase: phase name of each sample (:data:`sim.flight.mission.PHASES`).
+    """
+
+    t_s: np.ndarray
+    power_w: np.ndarray
+    voltage_v: np.ndarray
+    current_a: np.ndarray
+    soc: np.ndarray
+    phase: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -27,7 +59,12 @@ class Estimate:
         completed: the simulated mission completed (landed) without failure.
         feasible: completed and ``soc_landing >= reserve_fraction``.
         reason: "ok" or why it is not feasible.
-        wind_enu_ms: the air velocity used (towards, ENU).
+        wind_enu_ms: the constant air velocity used (towards, ENU); None with a wind file.
+        wind_file: the wind file flown (per-piece wind along the route), or None.
+        model: which model answered (``"quasi_steady"`` or ``"closed_loop"``).
+        payload_drag_area_m2, payload_drag_source: the parcel's drag area added to the body's
+            while a payload is carried (m^2), and where the value comes from.
+        trace: the flight over time (not part of ``to_dict``, not compared).
     """
 
     platform: str
@@ -45,11 +82,16 @@ class Estimate:
     completed: bool
     feasible: bool
     reason: str
-    wind_enu_ms: tuple[float, float, float]
+    wind_enu_ms: tuple[float, float, float] | None
+    wind_file: str | None
+    model: str
+    payload_drag_area_m2: float
+    payload_drag_source: str
+    trace: Trace | None = field(default=None, compare=False, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-JSON dictionary (NaN -> None)."""
-        return jsonable(dataclasses.asdict(self))
+        """Plain-JSON dictionary (NaN -> None), without the trace."""
+        return _plain(self, ("trace",))
 
 
 @dataclass(frozen=True)
@@ -65,9 +107,14 @@ class OptimalSpeed:
         user_speed_ms, user_energy_wh: the user's speed and its simulated energy (NaN if it
             failed).
         user_penalty: ``user_energy_wh / e_min_wh - 1``.
-        speeds_ms, energies_wh: the grid and its simulated energies (NaN = failed/infeasible).
-        failed: per failed grid speed, the reason.
+        speeds_ms, energies_wh: the speeds evaluated and their energies (NaN = the flight
+            failed or the speed is beyond the platform's capability): the dense scan of the
+            quasi-steady model, or the grid the closed loop flew.
+        reserve_ok: per speed, the flight lands with the reserve.
+        failed: per failed speed, the reason.
         estimate_at_opt: full :class:`Estimate` of a flight at ``v_opt_ms``.
+        model: which model answered; method: how the optimum was found.
+        payload_drag_area_m2, payload_drag_source: as in :class:`Estimate`.
     """
 
     platform: str
@@ -84,12 +131,17 @@ class OptimalSpeed:
     user_penalty: float
     speeds_ms: tuple[float, ...]
     energies_wh: tuple[float, ...]
+    reserve_ok: tuple[bool, ...]
     failed: dict[str, str]
     estimate_at_opt: Estimate
+    model: str
+    method: str
+    payload_drag_area_m2: float
+    payload_drag_source: str
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-JSON dictionary (NaN -> None)."""
-        return jsonable(dataclasses.asdict(self))
+        return _plain(self)
 
 
 @dataclass(frozen=True)
@@ -103,6 +155,7 @@ class Endurance:
         mean_power_w: mean electrical power while hovering to the reserve (W).
         reserve_reached: False when the battery hit cut-off before the SoC reached the
             reserve (``endurance_s`` is then the time to cut-off).
+        model, payload_drag_area_m2, payload_drag_source: as in :class:`Estimate`.
     """
 
     platform: str
@@ -115,10 +168,13 @@ class Endurance:
     energy_to_reserve_wh: float
     mean_power_w: float
     reserve_reached: bool
+    model: str
+    payload_drag_area_m2: float
+    payload_drag_source: str
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-JSON dictionary (NaN -> None)."""
-        return jsonable(dataclasses.asdict(self))
+        return _plain(self)
 
 
 @dataclass(frozen=True)
@@ -132,6 +188,7 @@ class Range:
         flight_time_s: time from take-off to the reserve (s).
         energy_to_reserve_wh: energy drawn until the reserve is reached (Wh).
         reserve_reached: as in :class:`Endurance`.
+        model, payload_drag_area_m2, payload_drag_source: as in :class:`Estimate`.
     """
 
     platform: str
@@ -146,7 +203,10 @@ class Range:
     flight_time_s: float
     energy_to_reserve_wh: float
     reserve_reached: bool
+    model: str
+    payload_drag_area_m2: float
+    payload_drag_source: str
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-JSON dictionary (NaN -> None)."""
-        return jsonable(dataclasses.asdict(self))
+        return _plain(self)

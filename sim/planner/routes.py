@@ -14,9 +14,12 @@ from typing import Any
 
 import numpy as np
 
-from sim.data.flights import local_enu
-from sim.flight.mission import Mission, StraightMission, WaypointMission
-from sim.planner.base import PlannerError, one_line, rel_path
+from sim.flight.mission import HoverMission, Mission, StraightMission, WaypointMission
+from sim.physics.aero import ideal_hover_power
+from sim.physics.atmosphere import Environment
+from sim.physics.constants import J_PER_WH, STANDARD_GRAVITY_MS2
+from sim.planner.base import ENDURANCE_TIME_BOUND_FACTOR, PlannerError, one_line, rel_path
+from sim.vehicle.spec import PlatformSpec
 
 
 @dataclass(frozen=True)
@@ -61,6 +64,8 @@ def route_from_points(path: pathlib.Path, pts: list[tuple[float, ...]]) -> Route
         raise PlannerError(f"route {name}: latitude must be within +-90 and longitude +-180 deg")
     if alts is not None and any(not math.isfinite(a) or a < 0.0 for a in alts):
         raise PlannerError(f"route {name}: altitudes must be finite heights >= 0 m")
+    from sim.data.flights import local_enu  # pandas/scipy: only when a route is read
+
     e, n, _ = local_enu(lon, lat, np.zeros_like(lat), (float(lon[0]), float(lat[0]), 0.0))
     xy = tuple((float(a), float(b)) for a, b in zip(e, n, strict=True))
     seg = np.hypot(np.diff(e), np.diff(n))
@@ -214,3 +219,33 @@ def build_mission(
         heading_deg=heading_deg,
     )
     return m, float(distance_m), [heading_unit(heading_deg)]
+
+
+def time_bound_s(spec: PlatformSpec, payload_kg: float, env: Environment) -> float:
+    """Simulated-time bound of an endurance/range flight (:data:`ENDURANCE_TIME_BOUND_FACTOR`)."""
+    thrust = spec.total_mass(payload_kg) * STANDARD_GRAVITY_MS2
+    p_ideal = float(ideal_hover_power(thrust, env.density(0.0), spec.disc_area_m2))
+    return ENDURANCE_TIME_BOUND_FACTOR * spec.battery.energy_wh * J_PER_WH / p_ideal
+
+
+def hover_mission(
+    altitude_m: float, spec: PlatformSpec, payload_kg: float, env: Environment
+) -> HoverMission:
+    """The hover flight of an endurance question (longer than the battery lasts)."""
+    return HoverMission(altitude_m=altitude_m, hover_s=time_bound_s(spec, payload_kg, env))
+
+
+def range_mission(
+    speed_ms: float,
+    heading_deg: float,
+    altitude_m: float,
+    spec: PlatformSpec,
+    payload_kg: float,
+    env: Environment,
+) -> StraightMission:
+    """The straight flight of a range question (longer than the battery lasts)."""
+    bound = time_bound_s(spec, payload_kg, env)
+    return StraightMission(
+        distance_m=speed_ms * bound, cruise_speed_ms=speed_ms, altitude_m=altitude_m,
+        heading_deg=heading_deg,
+    )  # fmt: skip
