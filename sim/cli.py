@@ -1,10 +1,15 @@
-"""``uav-energy``: mission energy, optimal speed, endurance and range from the command line.
+"""``uav-energy``: mission energy, optimal speed, endurance, range and bulk missions.
 
 A thin layer on :mod:`sim.planner`: every subcommand parses options, calls one planner
 function and prints a readable table (default) or JSON (``--json``).  Bad input ends with a
-one-line ``error: ...`` on stderr and exit status 2 (no traceback).  Progress goes to stderr
-(tqdm) for work longer than ``PROGRESS_DELAY_S`` when stderr is a terminal, and is
-switched off by ``--quiet``.
+one-line ``error: ...`` on stderr and exit status 2 (no traceback, nothing written).  Progress
+goes to stderr (tqdm) for work longer than ``PROGRESS_DELAY_S`` when stderr is a terminal, and
+is switched off by ``--quiet``.
+
+Answers come from the quasi-steady mission model by default (milliseconds); ``--closed-loop``
+flies MuJoCo instead; every output names the model.  Only typer and the planner's constants
+are imported at start-up (numpy, numba, MuJoCo, pandas and matplotlib load inside the commands
+that need them), so ``--help`` and argument errors are immediate.
 
 Wind convention (meteorological): ``--wind-from-deg`` is the direction the wind blows FROM,
 in degrees clockwise from north (0 = a north wind, which pushes the vehicle south).
@@ -17,6 +22,7 @@ import json
 import math
 import sys
 import threading
+import time
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Annotated, Any
@@ -27,11 +33,17 @@ try:  # typer >= 0.26 vendors click as typer._click; older typer raises click's 
     from typer._click.exceptions import ClickException, NoArgsIsHelpError
 except ImportError:  # pragma: no cover
     from click.exceptions import ClickException, NoArgsIsHelpError
-from tqdm import tqdm
 
 from sim import planner
-from sim.physics.atmosphere import Environment
-from sim.vehicle.spec import available_platforms
+from sim.planner.base import (
+    CLOSED_LOOP,
+    DEFAULT_ALTITUDE_M,
+    DEFAULT_CALIBRATION_TEMPLATE,
+    DEFAULT_INTERVAL_TOLERANCE,
+    DEFAULT_RESERVE_FRACTION,
+    QUASI_STEADY,
+    PlannerError,
+)
 
 #: Exit status for bad input (like click's usage errors).
 EXIT_BAD_INPUT = 2
@@ -42,12 +54,16 @@ EXIT_INFEASIBLE = 1
 SPINNER_PERIOD_S = 0.25
 #: Progress indicators appear only for work that lasts longer than this (s).
 PROGRESS_DELAY_S = 1.0
+#: Picture formats of ``--plot`` (by the file's extension).
+PLOT_FORMATS = (".png", ".svg", ".pdf")
 
 app = typer.Typer(
     name="uav-energy",
     help=(
-        "Energy of multirotor delivery missions from closed-loop simulation: energy of a "
-        "mission, energy-optimal cruise speed, hover endurance and range to a battery reserve. "
+        "Energy of multirotor delivery missions: energy of a mission, energy-optimal cruise "
+        "speed, hover endurance and range to a battery reserve, thousands of missions from a "
+        "table. Answers come from the quasi-steady mission model (the closed loop's physics on "
+        "the closed loop's set-points, milliseconds); --closed-loop flies the mission in MuJoCo. "
         "Wind direction is meteorological: the direction the wind blows FROM, degrees "
         "clockwise from north."
     ),
@@ -75,7 +91,7 @@ Calibration = Annotated[
         "--calibration",
         help=(
             "Calibrated-parameters YAML applied on top of the platform (default: "
-            f"{planner.DEFAULT_CALIBRATION_TEMPLATE} if it exists)."
+            f"{DEFAULT_CALIBRATION_TEMPLATE} if it exists)."
         ),
     ),
 ]
@@ -83,6 +99,17 @@ NoCalibration = Annotated[
     bool, typer.Option("--no-calibration", help="Use the platform's spec values only.")
 ]
 Payload = Annotated[float, typer.Option("--payload-kg", help="Payload mass (kg).")]
+PayloadDrag = Annotated[
+    float | None,
+    typer.Option(
+        "--payload-drag-area-m2",
+        help=(
+            "Drag area of the parcel (m^2), added to the body's while a payload is carried "
+            "(default: the calibration's package_drag_area_m2 if the calibration file has one, "
+            "else 0: the platform files have none)."
+        ),
+    ),
+]
 Speed = Annotated[float, typer.Option("--speed-ms", help="Cruise ground speed (m/s).")]
 Altitude = Annotated[
     float, typer.Option("--altitude-m", help="Cruise height above the take-off ground (m).")
@@ -106,18 +133,55 @@ WindFrom = Annotated[
         help="Direction the wind blows FROM, degrees clockwise from north (meteorological).",
     ),
 ]
-Temperature = Annotated[
-    float, typer.Option("--temperature-c", help="Air temperature at the site (deg C).")
+WindFile = Annotated[
+    Path | None,
+    typer.Option(
+        "--wind-file",
+        help=(
+            "Wind along the flight instead of one constant wind: CSV with a header and columns "
+            "wind_speed_ms, wind_from_deg (FROM, deg clockwise from north) and optionally "
+            "time_s (after take-off) and height_m (above the take-off ground); interpolated "
+            "linearly in height, then in time, the nearest value beyond the table. Each piece "
+            "of the flight (climb, each leg's acceleration, cruise and deceleration, descent) "
+            "meets the wind at its middle. Quasi-steady model only."
+        ),
+    ),
 ]
-Humidity = Annotated[float, typer.Option("--humidity-pct", help="Relative humidity (%).")]
+Temperature = Annotated[
+    float | None,
+    typer.Option(
+        "--temperature-c",
+        help="Air temperature at the site (deg C); default: the standard atmosphere's.",
+    ),
+]
+Humidity = Annotated[
+    float | None,
+    typer.Option(
+        "--humidity-pct", help="Relative humidity (%); default: the standard atmosphere's."
+    ),
+]
 Turbulence = Annotated[
     float,
-    typer.Option("--turbulence-sigma-ms", help="Dryden turbulence intensity (m/s); 0 = none."),
+    typer.Option(
+        "--turbulence-sigma-ms",
+        help="Dryden turbulence intensity (m/s); 0 = none. Closed loop only.",
+    ),
 ]
 Seed = Annotated[int, typer.Option("--seed", help="Turbulence seed (deterministic).")]
 Reserve = Annotated[
     float,
     typer.Option("--reserve", help="Battery reserve at landing, fraction of charge (0.2 = 20 %)."),
+]
+ClosedLoop = Annotated[
+    bool,
+    typer.Option(
+        "--closed-loop",
+        help="Fly the mission closed loop in MuJoCo (seconds) instead of the quasi-steady model.",
+    ),
+]
+PlotFile = Annotated[
+    Path | None,
+    typer.Option("--plot", help="Also draw the answer as a picture (.png, .svg or .pdf)."),
 ]
 AsJson = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bars or notes.")]
@@ -133,13 +197,13 @@ def _errors() -> Iterator[None]:
     """Turn planner/platform/validation errors into one line on stderr + exit status 2."""
     try:
         yield
-    except (planner.PlannerError, ValueError, OSError) as exc:
+    except (PlannerError, ValueError, OSError) as exc:
         _fail(str(exc))
 
 
 @contextlib.contextmanager
 def _spinner(desc: str, quiet: bool) -> Iterator[None]:
-    """Elapsed-time indicator on stderr for one simulation that has no progress hook.
+    """Elapsed-time indicator on stderr for one computation that has no progress hook.
 
     Shown only once the work has lasted ``PROGRESS_DELAY_S``; nothing for quick runs.
     """
@@ -147,11 +211,13 @@ def _spinner(desc: str, quiet: bool) -> Iterator[None]:
         yield
         return
     stop = threading.Event()
-    bars: list[tqdm] = []
+    bars: list[Any] = []
 
     def tick() -> None:
         if stop.wait(PROGRESS_DELAY_S):
             return
+        from tqdm import tqdm
+
         bar = tqdm(desc=desc, total=None, file=sys.stderr, leave=False,
                    bar_format="{desc}: {elapsed} elapsed", disable=None)  # fmt: skip
         bars.append(bar)
@@ -169,10 +235,23 @@ def _spinner(desc: str, quiet: bool) -> Iterator[None]:
             bar.close()
 
 
+def _bar(desc: str, unit: str, quiet: bool) -> Any:
+    """A tqdm bar on stderr (None with --quiet; tqdm hides it when stderr is no terminal)."""
+    if quiet:
+        return None
+    from tqdm import tqdm
+
+    # disable=None: off when stderr is not a terminal (logs, pipes)
+    return tqdm(desc=desc, unit=unit, file=sys.stderr, leave=False, delay=PROGRESS_DELAY_S,
+                disable=None)  # fmt: skip
+
+
 def _platform(name: str | None, file: Path | None) -> str:
     if name and file:
         _fail("give either a platform name or --platform-file, not both")
     if not name and not file:
+        from sim.vehicle.spec import available_platforms
+
         _fail("no platform given; known platforms: " + ", ".join(available_platforms()))
     if file is not None:
         if not file.is_file():
@@ -188,7 +267,14 @@ def _calibration(path: Path | None, off: bool) -> Path | bool | None:
     return False if off else path
 
 
-def _env(wind_speed: float, wind_from: float, temp: float, rh: float, turb: float) -> Environment:
+def _model(closed_loop: bool) -> str:
+    return CLOSED_LOOP if closed_loop else QUASI_STEADY
+
+
+def _env(wind_speed: float, wind_from: float, wind_file: Path | None, temp: float | None,
+         rh: float | None, turb: float) -> Any:  # fmt: skip
+    if wind_file is not None and (wind_speed != 0.0 or wind_from != 0.0):
+        _fail("give either --wind-file or --wind-speed-ms/--wind-from-deg, not both")
     return planner.weather(
         wind_speed_ms=wind_speed,
         wind_from_deg=wind_from,
@@ -196,6 +282,12 @@ def _env(wind_speed: float, wind_from: float, temp: float, rh: float, turb: floa
         relative_humidity_pct=rh,
         turbulence_sigma_ms=turb,
     )
+
+
+def _plot_path(path: Path | None) -> Path | None:
+    if path is not None and path.suffix.lower() not in PLOT_FORMATS:
+        _fail(f"--plot must end in {', '.join(PLOT_FORMATS)}, got {str(path)!r}")
+    return path
 
 
 def _fmt(v: Any) -> str:
@@ -211,6 +303,15 @@ def _fmt(v: Any) -> str:
 def _table(rows: Sequence[tuple[str, Any]]) -> str:
     w = max(len(k) for k, _ in rows)
     return "\n".join(f"{k:<{w}}  {_fmt(v)}" for k, v in rows)
+
+
+def _answer_rows(r: Any) -> list[tuple[str, Any]]:
+    """The rows every answer ends with: the model and the parcel drag flown."""
+    return [("model", r.model), ("payload drag area (m2)", r.payload_drag_area_m2)]
+
+
+def _note(r: Any) -> str:
+    return f"{r.parameter_source}; payload drag area: {r.payload_drag_source}"
 
 
 def _emit(obj: dict[str, Any], rows: Sequence[tuple[str, Any]], as_json: bool,
@@ -242,36 +343,45 @@ def estimate(
     distance_m: Distance = None,
     route: RouteFile = None,
     speed_ms: Speed = 10.0,
-    altitude_m: Altitude = planner.DEFAULT_ALTITUDE_M,
+    altitude_m: Altitude = DEFAULT_ALTITUDE_M,
     heading_deg: Heading = 0.0,
     wind_speed_ms: WindSpeed = 0.0,
     wind_from_deg: WindFrom = 0.0,
-    temperature_c: Temperature = Environment.temperature_c,
-    humidity_pct: Humidity = Environment.relative_humidity_pct,
+    wind_file: WindFile = None,
+    temperature_c: Temperature = None,
+    humidity_pct: Humidity = None,
     turbulence_sigma_ms: Turbulence = 0.0,
     seed: Seed = 0,
-    reserve: Reserve = planner.DEFAULT_RESERVE_FRACTION,
+    reserve: Reserve = DEFAULT_RESERVE_FRACTION,
+    payload_drag_area_m2: PayloadDrag = None,
     calibration: Calibration = None,
     no_calibration: NoCalibration = False,
+    closed_loop: ClosedLoop = False,
+    plot: PlotFile = None,
     as_json: AsJson = False,
     quiet: Quiet = False,
 ) -> None:
     """Energy, flight time, landing state of charge, peak current and feasibility of a mission.
 
     Exit status 0 if feasible with the reserve, 1 if not (the result is still printed), 2 on
-    bad input.
+    bad input. --plot draws power, state of charge and voltage over the flight, phases shaded.
     """
     with _errors():
         plat = _platform(platform, platform_file)
         cal = _calibration(calibration, no_calibration)
-        env = _env(wind_speed_ms, wind_from_deg, temperature_c, humidity_pct, turbulence_sigma_ms)
+        plot = _plot_path(plot)
+        env = _env(wind_speed_ms, wind_from_deg, wind_file, temperature_c, humidity_pct,
+                   turbulence_sigma_ms)  # fmt: skip
         dist, rt = _mission_source(distance_m, route)
         with _spinner("simulating", quiet):
             e = planner.estimate(
                 plat, payload_kg, distance_m=dist, route=rt, speed_ms=speed_ms,
-                altitude_m=altitude_m, heading_deg=heading_deg, environment=env, seed=seed,
-                reserve_fraction=reserve, calibration=cal,
+                altitude_m=altitude_m, heading_deg=heading_deg, environment=env,
+                wind=wind_file, seed=seed, reserve_fraction=reserve, calibration=cal,
+                payload_drag_area_m2=payload_drag_area_m2, model=_model(closed_loop),
             )  # fmt: skip
+        if plot is not None:
+            planner.plot_mission(e, plot)
     rows = [
         ("platform", e.platform),
         ("payload (kg)", e.payload_kg),
@@ -288,7 +398,8 @@ def estimate(
     ]
     if not e.feasible:
         rows.append(("why not", e.reason))
-    _emit({"command": "estimate", **e.to_dict()}, rows, as_json, e.parameter_source, quiet)
+    rows += _answer_rows(e)
+    _emit({"command": "estimate", **e.to_dict()}, rows, as_json, _note(e), quiet)
     if not e.feasible:
         raise typer.Exit(code=EXIT_INFEASIBLE)
 
@@ -321,49 +432,58 @@ def optimal_speed(
     ] = 10.0,
     speeds: Annotated[
         str,
-        typer.Option("--speeds", help="Speed grid START:STOP:STEP or comma list (m/s)."),
+        typer.Option(
+            "--speeds",
+            help=(
+                "Speed range START:STOP:STEP or comma list (m/s): the quasi-steady model scans "
+                "it densely, the closed loop flies these speeds."
+            ),
+        ),
     ] = "2:16:1",
     tolerance: Annotated[
         float, typer.Option("--tolerance", help="Interval: speeds within this of the minimum.")
-    ] = planner.DEFAULT_INTERVAL_TOLERANCE,
+    ] = DEFAULT_INTERVAL_TOLERANCE,
     workers: Annotated[
-        int | None, typer.Option("--workers", help="Parallel processes (default: all CPUs).")
+        int | None,
+        typer.Option(
+            "--workers", help="Parallel processes of the closed loop (default: all CPUs)."
+        ),
     ] = None,
-    altitude_m: Altitude = planner.DEFAULT_ALTITUDE_M,
+    altitude_m: Altitude = DEFAULT_ALTITUDE_M,
     heading_deg: Heading = 0.0,
     wind_speed_ms: WindSpeed = 0.0,
     wind_from_deg: WindFrom = 0.0,
-    temperature_c: Temperature = Environment.temperature_c,
-    humidity_pct: Humidity = Environment.relative_humidity_pct,
+    wind_file: WindFile = None,
+    temperature_c: Temperature = None,
+    humidity_pct: Humidity = None,
     turbulence_sigma_ms: Turbulence = 0.0,
     seed: Seed = 0,
-    reserve: Reserve = planner.DEFAULT_RESERVE_FRACTION,
+    reserve: Reserve = DEFAULT_RESERVE_FRACTION,
+    payload_drag_area_m2: PayloadDrag = None,
     calibration: Calibration = None,
     no_calibration: NoCalibration = False,
+    closed_loop: ClosedLoop = False,
+    plot: PlotFile = None,
     as_json: AsJson = False,
     quiet: Quiet = False,
 ) -> None:
-    """Energy-optimal cruise speed (cubic-spline optimum over a speed grid) and its interval."""
+    """Energy-optimal cruise speed and the speeds within the tolerance of it.
+
+    Quasi-steady model: a dense scan plus a bounded minimisation of the model's energy.
+    Closed loop: the cubic-spline optimum over the flown grid. --plot draws energy against
+    speed with the optimum, the interval and the infeasible speeds.
+    """
     with _errors():
         plat = _platform(platform, platform_file)
         cal = _calibration(calibration, no_calibration)
-        env = _env(wind_speed_ms, wind_from_deg, temperature_c, humidity_pct, turbulence_sigma_ms)
+        plot = _plot_path(plot)
+        env = _env(wind_speed_ms, wind_from_deg, wind_file, temperature_c, humidity_pct,
+                   turbulence_sigma_ms)  # fmt: skip
         dist, rt = _mission_source(distance_m, route)
         grid = _parse_grid(speeds)
         if workers is not None and workers < 1:
             _fail(f"--workers must be >= 1, got {workers}")
-        bar = (
-            None
-            if quiet
-            else tqdm(
-                desc="speeds",
-                unit="sim",
-                file=sys.stderr,
-                leave=False,
-                delay=PROGRESS_DELAY_S,
-                disable=None,  # tqdm: None = off when stderr is not a terminal (logs, pipes)
-            )
-        )
+        bar = _bar("speeds", "flight", quiet)
 
         def progress(done: int, total: int) -> None:
             if bar is not None:
@@ -374,14 +494,18 @@ def optimal_speed(
         try:
             o = planner.optimal_speed(
                 plat, payload_kg, distance_m=dist, route=rt, speed_ms=speed_ms, speeds_ms=grid,
-                altitude_m=altitude_m, heading_deg=heading_deg, environment=env, seed=seed,
-                reserve_fraction=reserve, tolerance=tolerance, workers=workers,
-                calibration=cal, progress=progress,
+                altitude_m=altitude_m, heading_deg=heading_deg, environment=env,
+                wind=wind_file, seed=seed, reserve_fraction=reserve, tolerance=tolerance,
+                workers=workers, calibration=cal, payload_drag_area_m2=payload_drag_area_m2,
+                model=_model(closed_loop), progress=progress,
             )  # fmt: skip
         finally:
             if bar is not None:
                 bar.close()
+        if plot is not None:
+            planner.plot_speed_curve(o, plot)
     lo, hi = o.interval_ms
+    ok = [(v, e) for v, e in zip(o.speeds_ms, o.energies_wh, strict=True) if math.isfinite(e)]
     rows: list[tuple[str, Any]] = [
         ("platform", o.platform),
         ("payload (kg)", o.payload_kg),
@@ -389,20 +513,26 @@ def optimal_speed(
         ("optimal speed (m/s)", o.v_opt_ms),
         ("energy at optimum (Wh)", o.e_min_wh),
         (f"interval within {100 * o.tolerance:g} % (m/s)", f"{lo:.2f} - {hi:.2f}"),
-        ("optimum inside the grid", o.interior),
+        ("optimum inside the range", o.interior),
         ("your speed (m/s)", o.user_speed_ms),
         ("energy at your speed (Wh)", o.user_energy_wh),
         ("penalty at your speed (%)", 100.0 * o.user_penalty),
         ("feasible at optimum", o.estimate_at_opt.feasible),
-        ("grid (m/s : Wh)", ", ".join(f"{v:g}:{_fmt(e)}" for v, e in zip(o.speeds_ms,
-                                                                         o.energies_wh,
-                                                                         strict=True))),
+        ("speeds completing (m/s)", f"{ok[0][0]:g} - {ok[-1][0]:g} ({len(ok)} of "
+                                    f"{len(o.speeds_ms)})" if ok else "none"),
+        ("method", o.method),
     ]  # fmt: skip
+    if len(o.speeds_ms) <= 20:
+        pairs = zip(o.speeds_ms, o.energies_wh, strict=True)
+        rows.append(("energies (m/s : Wh)", ", ".join(f"{v:g}:{_fmt(e)}" for v, e in pairs)))
     if o.failed:
-        rows.append(("failed speeds", "; ".join(f"{k} m/s: {v}" for k, v in o.failed.items())))
+        first = next(iter(o.failed.items()))
+        rows.append(("failed speeds", f"{len(o.failed)} ({', '.join(o.failed)} m/s); "
+                                      f"e.g. {first[0]} m/s: {first[1]}"))  # fmt: skip
     if not o.interior:
-        rows.append(("warning", "the minimum is at the edge of the feasible grid: widen --speeds"))
-    _emit({"command": "optimal-speed", **o.to_dict()}, rows, as_json, o.parameter_source, quiet)
+        rows.append(("warning", "the minimum is at the edge of the feasible range: widen --speeds"))
+    rows += _answer_rows(o)
+    _emit({"command": "optimal-speed", **o.to_dict()}, rows, as_json, _note(o), quiet)
 
 
 @app.command()
@@ -413,13 +543,16 @@ def endurance(
     altitude_m: Annotated[float, typer.Option("--altitude-m", help="Hover height (m).")] = 10.0,
     wind_speed_ms: WindSpeed = 0.0,
     wind_from_deg: WindFrom = 0.0,
-    temperature_c: Temperature = Environment.temperature_c,
-    humidity_pct: Humidity = Environment.relative_humidity_pct,
+    wind_file: WindFile = None,
+    temperature_c: Temperature = None,
+    humidity_pct: Humidity = None,
     turbulence_sigma_ms: Turbulence = 0.0,
     seed: Seed = 0,
-    reserve: Reserve = planner.DEFAULT_RESERVE_FRACTION,
+    reserve: Reserve = DEFAULT_RESERVE_FRACTION,
+    payload_drag_area_m2: PayloadDrag = None,
     calibration: Calibration = None,
     no_calibration: NoCalibration = False,
+    closed_loop: ClosedLoop = False,
     as_json: AsJson = False,
     quiet: Quiet = False,
 ) -> None:
@@ -427,11 +560,13 @@ def endurance(
     with _errors():
         plat = _platform(platform, platform_file)
         cal = _calibration(calibration, no_calibration)
-        env = _env(wind_speed_ms, wind_from_deg, temperature_c, humidity_pct, turbulence_sigma_ms)
+        env = _env(wind_speed_ms, wind_from_deg, wind_file, temperature_c, humidity_pct,
+                   turbulence_sigma_ms)  # fmt: skip
         with _spinner("hovering to depletion", quiet):
             r = planner.endurance(
-                plat, payload_kg, altitude_m=altitude_m, environment=env, seed=seed,
-                reserve_fraction=reserve, calibration=cal,
+                plat, payload_kg, altitude_m=altitude_m, environment=env, wind=wind_file,
+                seed=seed, reserve_fraction=reserve, calibration=cal,
+                payload_drag_area_m2=payload_drag_area_m2, model=_model(closed_loop),
             )  # fmt: skip
     rows = [
         ("platform", r.platform),
@@ -442,8 +577,9 @@ def endurance(
         ("energy to reserve (Wh)", r.energy_to_reserve_wh),
         ("mean hover power (W)", r.mean_power_w),
         ("reserve reached before cut-off", r.reserve_reached),
+        *_answer_rows(r),
     ]
-    _emit({"command": "endurance", **r.to_dict()}, rows, as_json, r.parameter_source, quiet)
+    _emit({"command": "endurance", **r.to_dict()}, rows, as_json, _note(r), quiet)
 
 
 @app.command("range")
@@ -453,16 +589,19 @@ def range_(
     payload_kg: Payload = 0.0,
     speed_ms: Speed = 10.0,
     heading_deg: Heading = 0.0,
-    altitude_m: Altitude = planner.DEFAULT_ALTITUDE_M,
+    altitude_m: Altitude = DEFAULT_ALTITUDE_M,
     wind_speed_ms: WindSpeed = 0.0,
     wind_from_deg: WindFrom = 0.0,
-    temperature_c: Temperature = Environment.temperature_c,
-    humidity_pct: Humidity = Environment.relative_humidity_pct,
+    wind_file: WindFile = None,
+    temperature_c: Temperature = None,
+    humidity_pct: Humidity = None,
     turbulence_sigma_ms: Turbulence = 0.0,
     seed: Seed = 0,
-    reserve: Reserve = planner.DEFAULT_RESERVE_FRACTION,
+    reserve: Reserve = DEFAULT_RESERVE_FRACTION,
+    payload_drag_area_m2: PayloadDrag = None,
     calibration: Calibration = None,
     no_calibration: NoCalibration = False,
+    closed_loop: ClosedLoop = False,
     as_json: AsJson = False,
     quiet: Quiet = False,
 ) -> None:
@@ -470,12 +609,14 @@ def range_(
     with _errors():
         plat = _platform(platform, platform_file)
         cal = _calibration(calibration, no_calibration)
-        env = _env(wind_speed_ms, wind_from_deg, temperature_c, humidity_pct, turbulence_sigma_ms)
+        env = _env(wind_speed_ms, wind_from_deg, wind_file, temperature_c, humidity_pct,
+                   turbulence_sigma_ms)  # fmt: skip
         with _spinner("flying to depletion", quiet):
             r = planner.max_range(
                 plat, payload_kg, speed_ms=speed_ms, heading_deg=heading_deg,
-                altitude_m=altitude_m, environment=env, seed=seed, reserve_fraction=reserve,
-                calibration=cal,
+                altitude_m=altitude_m, environment=env, wind=wind_file, seed=seed,
+                reserve_fraction=reserve, calibration=cal,
+                payload_drag_area_m2=payload_drag_area_m2, model=_model(closed_loop),
             )  # fmt: skip
     rows = [
         ("platform", r.platform),
@@ -488,8 +629,75 @@ def range_(
         ("flight time to reserve (min)", r.flight_time_s / 60.0),
         ("energy to reserve (Wh)", r.energy_to_reserve_wh),
         ("reserve reached before cut-off", r.reserve_reached),
+        *_answer_rows(r),
     ]
-    _emit({"command": "range", **r.to_dict()}, rows, as_json, r.parameter_source, quiet)
+    _emit({"command": "range", **r.to_dict()}, rows, as_json, _note(r), quiet)
+
+
+@app.command()
+def batch(
+    missions: Annotated[
+        Path,
+        typer.Argument(
+            help=(
+                "Missions table (.csv or .parquet), one mission per row; columns named like "
+                "the options: platform, payload_kg, distance_m or route, speed_ms or optimal, "
+                "altitude_m, heading_deg, wind_speed_ms, wind_from_deg, wind_file, "
+                "temperature_c, humidity_pct, reserve, payload_drag_area_m2, and an optional "
+                "id copied to the answers. Absent columns and empty cells take the defaults; "
+                "route and wind_file paths are relative to the table's folder."
+            ),
+        ),
+    ],
+    output: Annotated[
+        Path, typer.Option("--output", "-o", help="Answers table (.csv or .parquet).")
+    ],
+    workers: Annotated[
+        int | None, typer.Option("--workers", help="Parallel processes (default: all CPUs).")
+    ] = None,
+    calibration: Calibration = None,
+    no_calibration: NoCalibration = False,
+    closed_loop: ClosedLoop = False,
+    quiet: Quiet = False,
+) -> None:
+    """Answer a table of missions: one row per mission with energy, time, SoC at landing,
+    feasibility and the reason. A bad row gets its error in its own row; the others still run.
+    """
+    t0 = time.perf_counter()
+    with _errors():
+        cal = _calibration(calibration, no_calibration)
+        if workers is not None and workers < 1:
+            _fail(f"--workers must be >= 1, got {workers}")
+        from sim.planner import bulk
+
+        bulk.check_output(output)
+        table = bulk.read_missions(missions)
+        bar = _bar("missions", "mission", quiet)
+
+        def progress(done: int, total: int) -> None:
+            if bar is not None:
+                bar.total = total
+                bar.n = done
+                bar.refresh()
+
+        try:
+            answers = bulk.estimate_many(
+                table, base_dir=missions.parent, calibration=cal, model=_model(closed_loop),
+                workers=workers, progress=progress,
+            )  # fmt: skip
+        finally:
+            if bar is not None:
+                bar.close()
+        bulk.write_answers(answers, output)
+    wall = time.perf_counter() - t0
+    n = len(answers)
+    bad = sum(1 for a in answers if a["error"])
+    ok = sum(1 for a in answers if a["feasible"])
+    if not quiet:
+        typer.echo(
+            f"{n} missions -> {output}: {ok} feasible, {n - ok - bad} not feasible, {bad} with "
+            f"bad input; {wall:.1f} s ({60.0 * n / wall:,.0f} missions/min)"
+        )
 
 
 @app.command()

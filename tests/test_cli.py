@@ -51,10 +51,11 @@ def test_estimate_json_shape() -> None:
         "command", "platform", "parameter_source", "payload_kg", "speed_ms", "altitude_m",
         "distance_m", "energy_wh", "flight_time_s", "soc_landing", "peak_current_a",
         "battery_energy_wh", "reserve_fraction", "completed", "feasible", "reason",
-        "wind_enu_ms",
+        "wind_enu_ms", "wind_file", "model", "payload_drag_area_m2", "payload_drag_source",
     }  # fmt: skip
     assert set(d) == expected
     assert d["command"] == "estimate" and d["feasible"] is True and d["reason"] == "ok"
+    assert d["model"] == "quasi_steady" and d["payload_drag_area_m2"] == 0.0
     assert d["energy_wh"] > 0 and 0 < d["soc_landing"] < 1
     assert d["distance_m"] == 150.0
 
@@ -99,16 +100,26 @@ def test_estimate_route_files(tmp_path: pathlib.Path) -> None:
 
 def test_optimal_speed_json_shape() -> None:
     res = _run(["optimal-speed", "m100", *SHORT, "--speeds", "4:13:3", "--speed-ms", "5",
-                "--workers", "1", "--json", "--quiet"])  # fmt: skip
+                "--json", "--quiet"])  # fmt: skip
     assert res.exit_code == 0, res.stderr
     d = json.loads(res.stdout)
     for k in ("v_opt_ms", "e_min_wh", "interval_ms", "user_energy_wh", "user_penalty",
-              "speeds_ms", "energies_wh", "estimate_at_opt", "interior", "failed"):  # fmt: skip
+              "speeds_ms", "energies_wh", "reserve_ok", "estimate_at_opt", "interior", "failed",
+              "model", "method", "payload_drag_area_m2"):  # fmt: skip
         assert k in d
-    assert d["speeds_ms"] == [4.0, 7.0, 10.0, 13.0]
+    assert d["model"] == "quasi_steady" and d["estimate_at_opt"]["model"] == "quasi_steady"
+    assert d["speeds_ms"][0] == 4.0 and d["speeds_ms"][-1] == 13.0 and len(d["speeds_ms"]) > 30
     lo, hi = d["interval_ms"]
     assert lo <= d["v_opt_ms"] <= hi
     assert d["estimate_at_opt"]["speed_ms"] == pytest.approx(d["v_opt_ms"])
+
+
+def test_optimal_speed_closed_loop_flies_the_grid() -> None:
+    res = _run(["optimal-speed", "m100", *SHORT, "--speeds", "4:13:3", "--speed-ms", "5",
+                "--workers", "1", "--closed-loop", "--json", "--quiet"])  # fmt: skip
+    assert res.exit_code == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert d["model"] == "closed_loop" and d["speeds_ms"] == [4.0, 7.0, 10.0, 13.0]
 
 
 def test_optimal_speed_table() -> None:
@@ -165,6 +176,17 @@ def test_platforms_table_and_json() -> None:
         (["endurance", "m100", "--payload-kg", "3"], ["maximum is"]),
         (["range", "m100", "--speed-ms", "0"], ["cruise speed"]),
         (["endurance", "m100", "--platform-file", "x.yaml"], ["not both"]),
+        (["estimate", "m100", *SHORT, "--payload-drag-area-m2", "-1"], ["payload drag area"]),
+        (["estimate", "m100", *SHORT, "--turbulence-sigma-ms", "1"], ["closed loop only"]),
+        (["estimate", "m100", *SHORT, "--plot", "a.jpg"], ["--plot must end in"]),
+        (
+            ["estimate", "m100", *SHORT, "--wind-file", "w.csv", "--wind-speed-ms", "3"],
+            ["either --wind-file"],
+        ),
+        (["estimate", "m100", *SHORT, "--wind-file", "nowhere.csv"], ["cannot read wind file"]),
+        (["range", "m100", "--wind-file", "nowhere.csv"], ["cannot read wind file"]),
+        (["batch", "nowhere.csv", "-o", "out.csv"], ["cannot read missions file"]),
+        (["batch", "nowhere.csv", "-o", "out.xlsx"], ["must be .csv or .parquet"]),
     ],
 )
 def test_bad_input(args: list[str], words: list[str]) -> None:
@@ -239,6 +261,89 @@ def test_main_usage_errors_are_one_line(
     assert len(err) == 1 and err[0].startswith("error: ")
     for w in words:
         assert w in err[0]
+
+
+def test_closed_loop_and_parcel_drag_in_every_output() -> None:
+    res = _run(["estimate", "m100", "--payload-kg", "0.5", *SHORT, "--closed-loop",
+                "--payload-drag-area-m2", "0.04"])  # fmt: skip
+    assert res.exit_code == 0, res.stderr
+    assert "model                   closed_loop" in res.stdout
+    assert "payload drag area (m2)  0.04" in res.stdout
+    assert "payload drag area: given (--payload-drag-area-m2)" in res.stdout
+    for cmd in (["endurance", "m100"], ["range", "m100", "--speed-ms", "12"]):
+        out = _run([*cmd, "--payload-kg", "0.5", "--no-calibration", "--json"])
+        assert out.exit_code == 0, out.stderr
+        d = json.loads(out.stdout)
+        assert d["model"] == "quasi_steady" and d["payload_drag_area_m2"] == 0.0
+        assert "platform file has no parcel drag" in d["payload_drag_source"]
+
+
+def test_wind_file_and_plot(tmp_path: pathlib.Path) -> None:
+    w = tmp_path / "w.csv"
+    w.write_text("time_s,height_m,wind_speed_ms,wind_from_deg\n0,0,2,0\n0,50,6,0\n")
+    png = tmp_path / "m.png"
+    res = _run(["estimate", "m100", *SHORT, "--wind-file", str(w), "--plot", str(png), "--json"])
+    assert res.exit_code == 0, res.stderr
+    d = json.loads(res.stdout)
+    assert d["wind_file"].endswith("w.csv") and d["wind_enu_ms"] is None
+    assert png.read_bytes().startswith(b"\x89PNG")
+    curve = tmp_path / "c.svg"
+    res = _run(["optimal-speed", "m100", *SHORT, "--plot", str(curve), "--quiet"])
+    assert res.exit_code == 0, res.stderr
+    assert "optimum" in curve.read_text()
+
+
+def test_bad_input_writes_no_picture(tmp_path: pathlib.Path) -> None:
+    png = tmp_path / "m.png"
+    res = _run(["estimate", "m100", "--payload-kg", "9", *SHORT, "--plot", str(png)])
+    _assert_one_line_error(res, "maximum is")
+    assert not png.exists()
+
+
+def test_batch(tmp_path: pathlib.Path) -> None:
+    m = tmp_path / "m.csv"
+    m.write_text("id,platform,payload_kg,distance_m\nx,m100,0.5,3000\ny,m100,9,3000\n")
+    out = tmp_path / "a.parquet"
+    res = _run(["batch", str(m), "-o", str(out), "--workers", "1", "--no-calibration"])
+    assert res.exit_code == 0, res.stderr
+    assert "2 missions" in res.stdout and "1 feasible" in res.stdout and "1 with bad" in res.stdout
+    import pandas as pd
+
+    a = pd.read_parquet(out)
+    assert a["id"].tolist() == ["x", "y"] and a["feasible"].tolist() == [True, False]
+    assert "maximum is" in a["error"][1]
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [("platform,distance_km\nm100,3\n", ["unknown column", "distance_km"]),
+     ("platform\nm100\n", ["'distance_m' or 'route'"]), ("platform,distance_m\n", ["no rows"])],
+)  # fmt: skip
+def test_batch_bad_table_writes_nothing(tmp_path: pathlib.Path, text: str, words: list) -> None:
+    m = tmp_path / "m.csv"
+    m.write_text(text)
+    out = tmp_path / "a.csv"
+    _assert_one_line_error(_run(["batch", str(m), "-o", str(out)]), *words)
+    assert not out.exists()
+
+
+def test_start_up_imports_nothing_heavy() -> None:
+    # --help and argument errors must not load numpy, numba, MuJoCo, pandas or matplotlib
+    import subprocess
+    import sys
+
+    code = (
+        "import atexit, sys\n"
+        "heavy = ('numpy', 'numba', 'mujoco', 'pandas', 'matplotlib', 'scipy')\n"
+        "atexit.register(lambda: print(sorted(m for m in heavy if m in sys.modules)))\n"
+        "from sim.cli import main\n"
+        "main(sys.argv[1:])\n"
+    )
+    for argv in (["--help"], ["estimate", "--help"], ["estimate", "m100", "--speed-ms", "x"]):
+        r = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True,
+                           check=False)  # fmt: skip
+        assert r.returncode in (0, cli.EXIT_BAD_INPUT), r.stderr
+        assert r.stdout.strip().splitlines()[-1] == "[]", (argv, r.stdout[-200:])
 
 
 def test_main_success_exit_zero(capsys: pytest.CaptureFixture[str]) -> None:
