@@ -15,6 +15,13 @@ Keys:
     plus the settings and a few outcomes of the mission (energy, landing error, success).
 
 Targets of issue 3 on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1.
+
+``python -m sim.bench --planner`` instead times the planner's command line as a user meets it,
+each command a fresh process (:func:`planner_bench`), and prints ONE JSON object with, per
+command, the best / median / worst wall time of ``--repeats`` runs (s), plus the bulk
+throughput of ``uav-energy batch`` (missions per minute).  ``--source DIR`` times the code in
+another checkout (prepended to ``PYTHONPATH``), e.g. the code before a change; a command that
+fails there is reported with its exit status instead of times.
 """
 
 from __future__ import annotations
@@ -22,8 +29,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 import mujoco
 
@@ -150,6 +162,92 @@ def dt_study(
     return out
 
 
+#: The planner commands timed by ``--planner`` (name -> arguments of ``uav-energy``); the
+#: targets of issue 12 are < 0.3 s for help and argument errors, < 0.5 s for estimate,
+#: endurance and range, < 1 s for optimal-speed.
+PLANNER_COMMANDS: dict[str, list[str]] = {
+    "help": ["--help"],
+    "argument_error": ["estimate", "m100", "--distance-m", "5000", "--speed-ms", "fast"],
+    "estimate": ["estimate", "m100", "--payload-kg", "0.5", "--distance-m", "5000",
+                 "--speed-ms", "10", "--no-calibration", "--quiet"],
+    "endurance": ["endurance", "m100", "--payload-kg", "0.5", "--no-calibration", "--quiet"],
+    "range": ["range", "m100", "--payload-kg", "0.5", "--speed-ms", "12", "--no-calibration",
+              "--quiet"],
+    "optimal_speed": ["optimal-speed", "iris", "--payload-kg", "0.3", "--distance-m", "5000",
+                      "--no-calibration", "--quiet"],
+}  # fmt: skip
+PLANNER_TARGETS_S = {"help": 0.3, "argument_error": 0.3, "estimate": 0.5, "endurance": 0.5,
+                     "range": 0.5, "optimal_speed": 1.0}  # fmt: skip
+_CLI = "import sys; from sim.cli import main; sys.argv[0] = 'uav-energy'; main()"
+
+
+def _time_process(args: list[str], env: dict[str, str], cwd: str) -> tuple[float, int]:
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-c", _CLI, *args], env=env, cwd=cwd,
+                       capture_output=True, check=False)  # fmt: skip
+    return time.perf_counter() - t0, r.returncode
+
+
+def bulk_missions(n: int) -> list[dict[str, object]]:
+    """``n`` deterministic delivery missions for the throughput test: platforms, payloads,
+    distances 1-10 km, speeds 4-16 m/s, winds 0-8 m/s from anywhere, -5..35 C."""
+    import numpy as np
+
+    rng = np.random.default_rng(12)
+    plats = [("m100", 1.0), ("iris", 0.5), ("typhoon_h480", 1.5), ("octocopter", 5.0)]
+    rows = []
+    for i in range(n):
+        name, pmax = plats[i % len(plats)]
+        rows.append({
+            "id": f"order-{i:05d}", "platform": name,
+            "payload_kg": round(float(rng.uniform(0.0, pmax)), 3),
+            "distance_m": round(float(rng.uniform(1000.0, 10000.0)), 1),
+            "speed_ms": round(float(rng.uniform(4.0, 16.0)), 2),
+            "wind_speed_ms": round(float(rng.uniform(0.0, 8.0)), 2),
+            "wind_from_deg": round(float(rng.uniform(0.0, 360.0)), 1),
+            "temperature_c": round(float(rng.uniform(-5.0, 35.0)), 1),
+        })  # fmt: skip
+    return rows
+
+
+def planner_bench(
+    repeats: int = BEST_OF, bulk: int = 10_000, workers: int = 2, source: str | None = None
+) -> dict[str, object]:
+    """Wall times of the planner's commands as fresh processes, and the bulk throughput."""
+    env = dict(os.environ)
+    if source is not None:
+        env["PYTHONPATH"] = os.pathsep.join([source, env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    out: dict[str, object] = {
+        "source": source or "this checkout",
+        "repeats": repeats,
+        "cpu_count": os.cpu_count(),
+        "load_avg_1min": os.getloadavg()[0],
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        _time_process(PLANNER_COMMANDS["estimate"], env, tmp)  # warm the numba cache
+        for name, args in PLANNER_COMMANDS.items():
+            runs = [_time_process(args, env, tmp) for _ in range(repeats)]
+            codes = sorted({c for _, c in runs})
+            t = sorted(w for w, _ in runs)
+            out[name] = {"best_s": t[0], "median_s": statistics.median(t), "worst_s": t[-1],
+                         "exit_status": codes, "target_s": PLANNER_TARGETS_S[name],
+                         "target_met": t[0] < PLANNER_TARGETS_S[name]}  # fmt: skip
+        if bulk > 0:
+            import pandas as pd
+
+            missions = Path(tmp) / "missions.csv"
+            pd.DataFrame(bulk_missions(bulk)).to_csv(missions, index=False)
+            args = ["batch", str(missions), "-o", str(Path(tmp) / "answers.csv"), "--workers",
+                    str(workers), "--no-calibration", "--quiet"]  # fmt: skip
+            wall, code = _time_process(args, env, tmp)
+            out["batch"] = {"missions": bulk, "workers": workers, "wall_s": wall,
+                            "exit_status": [code],
+                            "missions_per_min": 60.0 * bulk / wall if code == 0 else None,
+                            "target_missions_per_min": 10_000,
+                            "target_met": code == 0 and 60.0 * bulk / wall >= 10_000}  # fmt: skip
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Command-line entry point; prints one JSON object on stdout."""
     ap = argparse.ArgumentParser(prog="python -m sim.bench", description=__doc__.split("\n")[0])
@@ -167,7 +265,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         action="store_true",
         help="instead: compare physics/control steps on every platform (slow, ~15 s)",
     )
+    ap.add_argument(
+        "--planner",
+        action="store_true",
+        help="instead: time the planner's commands as fresh processes and bulk missions",
+    )
+    ap.add_argument("--repeats", type=int, default=BEST_OF, help="--planner: runs per command")
+    ap.add_argument("--bulk", type=int, default=10_000, help="--planner: missions of the batch")
+    ap.add_argument("--workers", type=int, default=2, help="--planner: batch workers")
+    ap.add_argument("--source", default=None, help="--planner: time the code in this checkout")
     a = ap.parse_args(argv)
+    if a.planner:
+        if a.repeats < 1 or a.bulk < 0 or a.workers < 1:
+            ap.error("--repeats and --workers must be >= 1, --bulk >= 0")
+        print(json.dumps(planner_bench(a.repeats, a.bulk, a.workers, a.source)))
+        return 0
     if a.dt_study:
         print(json.dumps(dt_study(a.distance, a.speed)))
         return 0

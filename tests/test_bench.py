@@ -25,3 +25,21 @@ def test_bench_prints_one_json_object() -> None:
     assert all(v > 0 for v in d["missions_per_s"].values())
     assert abs(d["ratio"] - d["loop_steps_per_s"] / d["bare_steps_per_s"]) < 1e-12
     assert d["mission_success"] is True
+
+
+def test_planner_bench_prints_one_json_object() -> None:
+    out = subprocess.run(
+        [sys.executable, "-m", "sim.bench", "--planner", "--repeats", "1", "--bulk", "8",
+         "--workers", "1"],
+        cwd=ROOT, capture_output=True, text=True, check=True, timeout=300,
+    )  # fmt: skip
+    lines = [ln for ln in out.stdout.splitlines() if ln.strip()]
+    assert len(lines) == 1
+    d = json.loads(lines[0])
+    for k in ("help", "argument_error", "estimate", "endurance", "range", "optimal_speed"):
+        assert 0 < d[k]["best_s"] <= d[k]["median_s"] <= d[k]["worst_s"], k
+        assert isinstance(d[k]["target_met"], bool)
+    assert d["argument_error"]["exit_status"] == [2]
+    assert all(d[k]["exit_status"] == [0] for k in ("help", "estimate", "optimal_speed"))
+    assert d["batch"]["missions"] == 8 and d["batch"]["exit_status"] == [0]
+    assert d["batch"]["missions_per_min"] > 0
