@@ -187,6 +187,8 @@ def test_platforms_table_and_json() -> None:
         (["range", "m100", "--wind-file", "nowhere.csv"], ["cannot read wind file"]),
         (["batch", "nowhere.csv", "-o", "out.csv"], ["cannot read missions file"]),
         (["batch", "nowhere.csv", "-o", "out.xlsx"], ["must be .csv or .parquet"]),
+        (["batch", "nowhere.csv", "-o", "out.csv", "--workers", "0"], ["--workers must be"]),
+        (["optimal-speed", "m100", *SHORT, "--tolerance", "2"], ["tolerance"]),
     ],
 )
 def test_bad_input(args: list[str], words: list[str]) -> None:
@@ -311,7 +313,11 @@ def test_batch(tmp_path: pathlib.Path) -> None:
 
     a = pd.read_parquet(out)
     assert a["id"].tolist() == ["x", "y"] and a["feasible"].tolist() == [True, False]
-    assert "maximum is" in a["error"][1]
+    assert "maximum is" in a["error"][1] and a["model"][0] == "quasi_steady"
+    m.write_text("platform,distance_m,altitude_m\nm100,150,10\n")
+    res = _run(["batch", str(m), "-o", str(out), "--workers", "1", "--closed-loop", "--quiet"])
+    assert res.exit_code == 0 and res.stdout == ""
+    assert pd.read_parquet(out)["model"].tolist() == ["closed_loop"]
 
 
 @pytest.mark.parametrize(

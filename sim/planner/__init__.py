@@ -1,8 +1,18 @@
 """Mission-planning API: energy, optimal cruise speed, endurance and range for a platform.
 
 This is the library behind the ``uav-energy`` command (:mod:`sim.cli`, a thin layer on it).
-Every answer comes from closed-loop simulations (:func:`sim.flight.runner.simulate`); nothing here
-is a separate model.
+Two models answer, both built on the same physics and the same missions:
+
+- ``model="quasi_steady"`` (default): the quasi-steady mission model
+  (:mod:`sim.planner.qs_mission`): the closed loop's set-points, piece by piece, with the
+  closed loop's per-rotor, motor, ESC and battery functions (:mod:`sim.physics`), no rigid-body
+  dynamics; milliseconds per mission, thousands per call.  Its agreement with the closed loop
+  is measured on a grid of missions (:mod:`sim.planner.agreement`).
+- ``model="closed_loop"``: the mission flown in MuJoCo (:func:`sim.flight.runner.simulate`,
+  called from :mod:`sim.planner.closed_loop` only); needed for turbulence.
+
+Every result names the model that answered (``model``) and the parcel drag it flew
+(``payload_drag_area_m2``, ``payload_drag_source``).
 
 Public API (all return frozen dataclasses with a ``to_dict()`` for JSON):
 
@@ -13,7 +23,13 @@ Public API (all return frozen dataclasses with a ``to_dict()`` for JSON):
 - :func:`optimal_speed` -> :class:`OptimalSpeed`
 - :func:`endurance` -> :class:`Endurance`
 - :func:`max_range` -> :class:`Range`
-- :func:`weather` builds the :class:`sim.physics.atmosphere.Environment` from a meteorological wind.
+- :func:`estimate_many` -> one answer dict per mission of a table (:mod:`sim.planner.bulk`)
+- :func:`plot_mission`, :func:`plot_speed_curve`: pictures of an answer
+- :func:`weather` builds the :class:`sim.physics.atmosphere.Environment` from a meteorological
+  wind; :func:`load_wind_file` -> :class:`WindProfile`, the wind along the flight.
+
+Submodules load on first use (numpy, numba and MuJoCo are not imported by
+``from sim import planner``).
 
 Example::
 
@@ -51,7 +67,10 @@ file::
       battery.r0_ohm: 0.03
       motor.esc_efficiency: 0.93
 
-Unknown fields, non-numeric values or out-of-range results raise :class:`PlannerError`.
+Unknown fields, non-numeric values or out-of-range results raise :class:`PlannerError`.  An
+overrides file may also carry the parcel's drag area at top level,
+``package_drag_area_m2: {value: ..., source: ...}`` (Experiment 1 writes it): the default of
+``payload_drag_area_m2`` when that file is applied.
 """
 
 from __future__ import annotations
