@@ -29,8 +29,8 @@ from sim.vehicle.spec import BatterySpec
 __all__ = ["BATTERY_STEP_S", "REFINE_STEPS", "Discharge", "discharge"]
 
 #: Longest battery step (s) over a constant-power interval.
-BATTERY_STEP_S = 1.0
-#: Sub-steps of the last step before the cut-off.
+BATTERY_STEP_S = 2.0
+#: Sub-steps of the last step before the cut-off (the cut-off time to 0.04 s).
 REFINE_STEPS = 50
 
 
