@@ -19,12 +19,12 @@ from sim.physics.constants import J_PER_WH
 from sim.physics.quasi_steady import trim_power
 from sim.planner.discharge import BATTERY_STEP_S, REFINE_STEPS, discharge
 from sim.planner.qs_mission import (
-    TOUCHDOWN_S,
     FlightPlan,
     PowerTimeline,
     flight_pieces,
     position_at,
     power_timelines,
+    touchdown_s,
 )
 from sim.vehicle.spec import load_platform
 
@@ -63,7 +63,8 @@ def test_pieces_reproduce_the_trajectory_set_points(mission) -> None:
 def _plan(spec, payload, mission, env=None, wind=None) -> FlightPlan:
     env = env or Environment()
     cda = spec.drag_coefficient * spec.frontal_area_m2
-    return FlightPlan(flight_pieces(mission), spec.total_mass(payload), cda, env, wind)
+    return FlightPlan(flight_pieces(mission, touchdown_s(spec)), spec.total_mass(payload), cda,
+                      env, wind)  # fmt: skip
 
 
 @pytest.mark.parametrize("name", ["m100", "iris", "octocopter"])
@@ -87,7 +88,7 @@ def test_timeline_covers_the_flight_and_sums_its_energy() -> None:
     m = MISSIONS[1]
     tl = power_timelines(spec, [_plan(spec, 1.0, m)])[0]
     end = m.build(0.0).end_time
-    assert tl.duration_s == pytest.approx(end + TOUCHDOWN_S)
+    assert tl.duration_s == pytest.approx(end + 18.0 * spec.motor_time_constant_s)
     np.testing.assert_allclose(tl.t0_s[1:], tl.t0_s[:-1] + tl.dt_s[:-1], atol=1e-9)
     assert set(PHASES[k] for k in tl.phase) == {
         "takeoff", "climb", "accelerate", "cruise", "decelerate", "hover", "descend", "landing"

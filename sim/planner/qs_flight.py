@@ -27,6 +27,7 @@ from sim.planner.qs_mission import (
     flight_pieces,
     position_at,
     power_timelines,
+    touchdown_s,
 )
 from sim.planner.request import Request, make_estimate
 from sim.planner.results import Endurance, Estimate, Range, Trace
@@ -50,7 +51,7 @@ def plan(
 ) -> FlightPlan:
     """The :class:`FlightPlan` of ``mission`` for ``spec`` (with its parcel) and payload."""
     return FlightPlan(
-        flight_pieces(mission),
+        flight_pieces(mission, touchdown_s(spec)),
         spec.total_mass(payload_kg),
         spec.drag_coefficient * spec.frontal_area_m2,
         env,

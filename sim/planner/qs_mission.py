@@ -23,10 +23,13 @@ the wind at its mid-time and mid-height (:class:`sim.planner.weather.WindProfile
 environment's constant wind.
 
 Touchdown: after the landing set-point reaches the ground the closed loop's land detector needs
-ground contact at rest before it disarms the motors.  Flying the grid of
-:mod:`sim.planner.agreement` closed loop, that tail lasts 0.7-1.4 s after the set-point's end and
-costs 0.26-1.0 s of hover power (Iris and Typhoon H480 about 0.3 s, M100 0.7-0.8 s, the
-octocopter 1.0 s); the model flies it as a hover of ``TOUCHDOWN_S`` at the landing point.
+ground contact at rest before it disarms the motors; the vehicle settles with its controller,
+whose gains all scale with the inverse of the motor lag (``ControllerGains.from_platform``).
+Measured on straight 2 km missions flown closed loop, that tail lasts 0.7-1.4 s after the
+set-point's end and costs 0.26-0.36 s of hover power on the Iris and Typhoon H480 (motor lag
+19 ms), 0.70-0.77 s on the M100 (40 ms) and 0.95-1.0 s on the octocopter (60 ms): 16-18 motor
+lags.  The model flies it as a hover of ``TOUCHDOWN_MOTOR_LAGS`` motor lags at the landing
+point (:func:`touchdown_s`).
 
 All missions of one call are evaluated in one array call per platform (elementwise: a mission's
 result does not depend on the others), so thousands of missions take seconds.
@@ -51,31 +54,37 @@ from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
     "RAMP_STEP_S",
-    "TOUCHDOWN_S",
+    "TOUCHDOWN_MOTOR_LAGS",
     "FlightPlan",
     "PowerTimeline",
     "flight_pieces",
     "position_at",
     "power_timelines",
+    "touchdown_s",
 ]
 
 #: Node spacing (s) on accelerating pieces: the closed loop's 10 Hz log, over which Eq. (1)
 #: integrates its energy.
 RAMP_STEP_S = 0.1
-#: Hover at the landing point (s) that stands for the closed loop's touchdown tail (module
-#: docstring: 0.26-1.0 s of hover power measured on the agreement grid; 0.6 s is its middle).
-TOUCHDOWN_S = 0.6
+#: Length of the touchdown hover in motor lags (module docstring: the closed loop's touchdown
+#: tail measured at 16-18 motor lags of hover power).
+TOUCHDOWN_MOTOR_LAGS = 18.0
 
 
-def flight_pieces(mission: Mission) -> tuple[Piece, ...]:
+def touchdown_s(spec: PlatformSpec) -> float:
+    """The touchdown hover (s) of ``spec``: ``TOUCHDOWN_MOTOR_LAGS`` motor lags."""
+    return TOUCHDOWN_MOTOR_LAGS * spec.motor_time_constant_s
+
+
+def flight_pieces(mission: Mission, touchdown: float) -> tuple[Piece, ...]:
     """The mission's set-point pieces from the ground (body origin at rest = height 0), then
-    the touchdown hover of ``TOUCHDOWN_S`` at the landing point."""
+    the touchdown hover of ``touchdown`` seconds at the landing point (:func:`touchdown_s`)."""
     traj = mission.build(0.0)
     pieces = traj.pieces()
     goal = (float(traj.goal[0]), float(traj.goal[1]), 0.0)
-    touchdown = Piece(traj.end_time, TOUCHDOWN_S, goal, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
-                      PHASE_CODE["landing"])  # fmt: skip
-    return (*pieces, touchdown)
+    hover = Piece(traj.end_time, touchdown, goal, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0),
+                  PHASE_CODE["landing"])  # fmt: skip
+    return (*pieces, hover)
 
 
 def position_at(pieces: Sequence[Piece], t_s: float) -> tuple[float, float, float]:
