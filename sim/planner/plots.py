@@ -47,10 +47,12 @@ def _save(fig: Any, path: str | os.PathLike[str]) -> Path:
 
 
 def _phase_colours(names: list[str]) -> dict[str, str]:
+    """The report's colour of each phase it names; distinct palette colours for the others."""
     from sim.plot_style import OKABE_ITO, PHASE_COLOURS
 
-    spare = iter(c for c in OKABE_ITO[:-1] if c not in PHASE_COLOURS.values())  # no black
-    return {n: PHASE_COLOURS.get(n) or next(spare, "#DDDDDD") for n in names}
+    used = {PHASE_COLOURS[n] for n in names if n in PHASE_COLOURS}
+    spare = iter(c for c in (*OKABE_ITO[:-1], "#999999", "#555555") if c not in used)  # no black
+    return {n: PHASE_COLOURS[n] if n in PHASE_COLOURS else next(spare, "#DDDDDD") for n in names}
 
 
 def _spans(t: np.ndarray, phase: tuple[str, ...], t_end: float) -> list[tuple[str, float, float]]:
