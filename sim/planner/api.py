@@ -4,7 +4,9 @@
 (:mod:`sim.planner.qs_mission`, :mod:`sim.planner.discharge`) in milliseconds;
 ``model="closed_loop"`` flies the mission in MuJoCo (:mod:`sim.planner.closed_loop`).  Both
 fly the same mission (:mod:`sim.planner.routes`), with the same platform, parcel drag,
-weather and input checks; every result names the model that answered.
+weather and input checks; every result names the model that answered.  Both models are
+imported when a question has passed its checks (bad input is answered before numba or MuJoCo
+load).
 """
 
 from __future__ import annotations
@@ -13,7 +15,6 @@ import math
 import os
 
 from sim.physics.atmosphere import Environment
-from sim.planner import qs_flight
 from sim.planner.base import (
     DEFAULT_ALTITUDE_M,
     DEFAULT_MODEL,
@@ -102,6 +103,8 @@ def estimate(
 def answer(req: Request, keep_trace: bool = True) -> Estimate:
     """The :class:`Estimate` of a checked request, by its model."""
     if req.model == QUASI_STEADY:
+        from sim.planner import qs_flight
+
         out = qs_flight.estimates([req], keep_trace)[0]
         if isinstance(out, PlannerError):
             raise out
@@ -156,6 +159,8 @@ def endurance(
     alt = check_altitude(altitude_m)
     mission = hover_mission(alt, spec, payload, env)
     if model == QUASI_STEADY:
+        from sim.planner import qs_flight
+
         return qs_flight.endurance(rp, spec, payload, alt, env, wind_p, reserve, mission)
     from sim.planner import closed_loop
 
@@ -197,6 +202,8 @@ def max_range(
     check_speed(speed_ms)
     mission = range_mission(speed_ms, heading_deg, alt, spec, payload, env)
     if model == QUASI_STEADY:
+        from sim.planner import qs_flight
+
         return qs_flight.max_range(rp, spec, payload, float(speed_ms), float(heading_deg), alt,
                                    env, wind_p, reserve, mission)  # fmt: skip
     from sim.planner import closed_loop

@@ -1,18 +1,24 @@
-"""Input checks shared by the planner's entry points (one-line PlannerError messages)."""
+"""Input checks shared by the planner's entry points (one-line PlannerError messages).
+
+The numba-compiled physics (:mod:`sim.physics.quasi_steady`) is imported only where a check
+needs a trim, so that a bad input is reported before the physics loads (a second, not 0.2 s).
+"""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sim.flight.mission import PHASE_CODE, PHASES
 from sim.physics.atmosphere import Environment
-from sim.physics.quasi_steady import max_level_airspeed
 from sim.planner.base import PlannerError
-from sim.planner.qs_mission import PowerTimeline
 from sim.vehicle.spec import PlatformSpec
+
+if TYPE_CHECKING:
+    from sim.planner.qs_mission import PowerTimeline
 
 #: Upper bound of the maximum-airspeed search (m/s), far above any multirotor's speed.
 MAX_AIRSPEED_SEARCH_MS = 200.0
@@ -29,6 +35,8 @@ def max_airspeed_ms(
     :func:`sim.physics.quasi_steady.max_level_airspeed` (trim with rotor H-force) searched up to
     :data:`MAX_AIRSPEED_SEARCH_MS`; ``env`` defaults to :class:`Environment` (25 C, 50 % RH).
     """
+    from sim.physics.quasi_steady import max_level_airspeed
+
     env = env if env is not None else Environment()
     return max_level_airspeed(spec, payload_kg, env, height_m, MAX_AIRSPEED_SEARCH_MS)[0]
 

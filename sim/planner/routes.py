@@ -15,7 +15,6 @@ from typing import Any
 import numpy as np
 
 from sim.flight.mission import HoverMission, Mission, StraightMission, WaypointMission
-from sim.physics.aero import ideal_hover_power
 from sim.physics.atmosphere import Environment
 from sim.physics.constants import J_PER_WH, STANDARD_GRAVITY_MS2
 from sim.planner.base import ENDURANCE_TIME_BOUND_FACTOR, PlannerError, one_line, rel_path
@@ -223,6 +222,8 @@ def build_mission(
 
 def time_bound_s(spec: PlatformSpec, payload_kg: float, env: Environment) -> float:
     """Simulated-time bound of an endurance/range flight (:data:`ENDURANCE_TIME_BOUND_FACTOR`)."""
+    from sim.physics.aero import ideal_hover_power  # numba: only when a flight is computed
+
     thrust = spec.total_mass(payload_kg) * STANDARD_GRAVITY_MS2
     p_ideal = float(ideal_hover_power(thrust, env.density(0.0), spec.disc_area_m2))
     return ENDURANCE_TIME_BOUND_FACTOR * spec.battery.energy_wh * J_PER_WH / p_ideal

@@ -22,8 +22,8 @@ import math
 from dataclasses import dataclass
 
 from sim.flight.mission import FlightProfile, Mission
-from sim.flight.trajectory import LAND, PHASE_CODE, TAKEOFF, Trajectory, TrajectoryBuilder
 from sim.flight.runner import SimConfig
+from sim.flight.trajectory import LAND, PHASE_CODE, TAKEOFF, Trajectory, TrajectoryBuilder
 
 __all__ = ["DeliveryMission", "PhaseTiming", "Route", "mission_from_timing"]
 
