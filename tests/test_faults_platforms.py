@@ -180,8 +180,8 @@ def test_absurd_battery_through_a_calibration_file_is_one_error_line(tmp_path):
 
 def test_time_bound_of_shipped_platforms_is_within_the_limit():
     from sim.physics.atmosphere import Environment
-    from sim.planner.api import _time_bound_s
+    from sim.planner.routes import time_bound_s
 
     for name in available_platforms():
-        bound = _time_bound_s(load_platform(name), 0.0, Environment())
+        bound = time_bound_s(load_platform(name), 0.0, Environment())
         assert math.isfinite(bound) and bound < MAX_SIMULATED_TIME_S, name

@@ -1,8 +1,18 @@
 """Mission-planning API: energy, optimal cruise speed, endurance and range for a platform.
 
 This is the library behind the ``uav-energy`` command (:mod:`sim.cli`, a thin layer on it).
-Every answer comes from closed-loop simulations (:func:`sim.flight.runner.simulate`); nothing here
-is a separate model.
+Two models answer, both built on the same physics and the same missions:
+
+- ``model="quasi_steady"`` (default): the quasi-steady mission model
+  (:mod:`sim.planner.qs_mission`): the closed loop's set-points, piece by piece, with the
+  closed loop's per-rotor, motor, ESC and battery functions (:mod:`sim.physics`), no rigid-body
+  dynamics; milliseconds per mission, thousands per call.  Its agreement with the closed loop
+  is measured on a grid of missions (:mod:`sim.planner.agreement`).
+- ``model="closed_loop"``: the mission flown in MuJoCo (:func:`sim.flight.runner.simulate`,
+  called from :mod:`sim.planner.closed_loop` only); needed for turbulence.
+
+Every result names the model that answered (``model``) and the parcel drag it flew
+(``payload_drag_area_m2``, ``payload_drag_source``).
 
 Public API (all return frozen dataclasses with a ``to_dict()`` for JSON):
 
@@ -13,7 +23,13 @@ Public API (all return frozen dataclasses with a ``to_dict()`` for JSON):
 - :func:`optimal_speed` -> :class:`OptimalSpeed`
 - :func:`endurance` -> :class:`Endurance`
 - :func:`max_range` -> :class:`Range`
-- :func:`weather` builds the :class:`sim.physics.atmosphere.Environment` from a meteorological wind.
+- :func:`estimate_many` -> one answer dict per mission of a table (:mod:`sim.planner.bulk`)
+- :func:`plot_mission`, :func:`plot_speed_curve`: pictures of an answer
+- :func:`weather` builds the :class:`sim.physics.atmosphere.Environment` from a meteorological
+  wind; :func:`load_wind_file` -> :class:`WindProfile`, the wind along the flight.
+
+Submodules load on first use (numpy, numba and MuJoCo are not imported by
+``from sim import planner``).
 
 Example::
 
@@ -51,46 +67,84 @@ file::
       battery.r0_ohm: 0.03
       motor.esc_efficiency: 0.93
 
-Unknown fields, non-numeric values or out-of-range results raise :class:`PlannerError`.
+Unknown fields, non-numeric values or out-of-range results raise :class:`PlannerError`.  An
+overrides file may also carry the parcel's drag area at top level,
+``package_drag_area_m2: {value: ..., source: ...}`` (Experiment 1 writes it): the default of
+``payload_drag_area_m2`` when that file is applied.
 """
 
-from sim.planner.api import endurance, estimate, max_range
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
 from sim.planner.base import (
     CALIBRATION_ENV_VAR,
+    CLOSED_LOOP,
     DEFAULT_ALTITUDE_M,
     DEFAULT_CALIBRATION_TEMPLATE,
     DEFAULT_INTERVAL_TOLERANCE,
+    DEFAULT_MODEL,
     DEFAULT_RESERVE_FRACTION,
     DEFAULT_SPEED_GRID_MS,
+    MODELS,
+    QUASI_STEADY,
     PlannerError,
 )
-from sim.planner.optimal import optimal_speed
-from sim.planner.platforms import PlatformInfo, ResolvedPlatform, list_platforms, resolve_platform
-from sim.planner.results import Endurance, Estimate, OptimalSpeed, Range
-from sim.planner.routes import Route, load_route
-from sim.planner.weather import weather
+from sim.planner.weather import weather  # cheap; eager so the name is not the submodule
+
+# public name -> the submodule that defines it; imported on first use, so that
+# ``from sim import planner`` costs nothing until a planner function is called (the command
+# line's --help and argument errors must not load numpy, numba or MuJoCo)
+_LAZY = {
+    "endurance": "api",
+    "estimate": "api",
+    "max_range": "api",
+    "optimal_speed": "optimal",
+    "PlatformInfo": "platforms",
+    "ResolvedPlatform": "platforms",
+    "list_platforms": "platforms",
+    "resolve_platform": "platforms",
+    "Endurance": "results",
+    "Estimate": "results",
+    "OptimalSpeed": "results",
+    "Range": "results",
+    "Trace": "results",
+    "Route": "routes",
+    "load_route": "routes",
+    "WindProfile": "weather",
+    "load_wind_file": "weather",
+    "estimate_many": "bulk",
+    "read_missions": "bulk",
+    "write_answers": "bulk",
+    "plot_mission": "plots",
+    "plot_speed_curve": "plots",
+}
 
 __all__ = [
     "CALIBRATION_ENV_VAR",
+    "CLOSED_LOOP",
     "DEFAULT_ALTITUDE_M",
     "DEFAULT_CALIBRATION_TEMPLATE",
     "DEFAULT_INTERVAL_TOLERANCE",
+    "DEFAULT_MODEL",
     "DEFAULT_RESERVE_FRACTION",
     "DEFAULT_SPEED_GRID_MS",
-    "Endurance",
-    "Estimate",
-    "OptimalSpeed",
+    "MODELS",
+    "QUASI_STEADY",
     "PlannerError",
-    "PlatformInfo",
-    "Range",
-    "ResolvedPlatform",
-    "Route",
-    "endurance",
-    "estimate",
-    "list_platforms",
-    "load_route",
-    "max_range",
-    "optimal_speed",
-    "resolve_platform",
     "weather",
+    *sorted(_LAZY),
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f"sim.planner.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'sim.planner' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
