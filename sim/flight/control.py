@@ -1,4 +1,4 @@
-"""PX4-like cascaded multirotor controller in plain Python floats.
+"""PX4-like cascaded multirotor controller, compiled, for one vehicle or a batch in lockstep.
 
 Cascade (as in PX4's ``mc_pos_control`` -> ``mc_att_control`` -> ``mc_rate_control`` ->
 control allocation), all run at the same control rate with a zero-order hold in between:
@@ -39,14 +39,23 @@ stated here and checked by the tests (hover hold, mission tracking, landing erro
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 
 from sim.physics.constants import STANDARD_GRAVITY_MS2 as GRAVITY_MS2
 
-__all__ = ["GRAVITY_MS2", "ControllerConfig", "ControllerGains", "Mixer", "PositionController"]
+__all__ = [
+    "GRAVITY_MS2",
+    "ControllerBatch",
+    "ControllerConfig",
+    "ControllerGains",
+    "Mixer",
+    "PositionController",
+]
 
 
 @dataclass(frozen=True)
@@ -144,15 +153,74 @@ class ControllerGains:
         return ControllerGains(**{k: v * factor for k, v in self.__dict__.items()})
 
 
+@numba.njit(cache=True)
+def _mix(rows, n, tmax, collective, tx, ty, tz, out):
+    """Mixer law on ``rows`` (pseudo-inverse rows, first ``n`` used) into ``out[:n]``."""
+    lo, hi = math.inf, -math.inf
+    for i in range(n):
+        o = rows[i, 0] * collective + rows[i, 1] * tx + rows[i, 2] * ty + rows[i, 3] * tz
+        out[i] = o
+        lo = min(lo, o)
+        hi = max(hi, o)
+    if lo >= 0.0 and hi <= tmax:  # fast path: the full demand fits
+        return
+    u = np.empty(n)
+    lo, hi = math.inf, -math.inf
+    for i in range(n):
+        u[i] = rows[i, 0] * collective + rows[i, 1] * tx + rows[i, 2] * ty
+        lo = min(lo, u[i])
+        hi = max(hi, u[i])
+    if lo < 0.0 or hi > tmax:
+        att = np.empty(n)
+        a_lo, a_hi = math.inf, -math.inf
+        for i in range(n):
+            att[i] = rows[i, 1] * tx + rows[i, 2] * ty
+            a_lo = min(a_lo, att[i])
+            a_hi = max(a_hi, att[i])
+        span = a_hi - a_lo
+        if span > tmax:  # roll/pitch alone exceed the range: scale it to fit
+            s = tmax / span
+            for i in range(n):
+                att[i] = att[i] * s
+        # uniform shift (collective change) to bring everything into range
+        b_lo, b_hi = math.inf, -math.inf
+        for i in range(n):
+            b = rows[i, 0] * collective + att[i]
+            b_lo = min(b_lo, b)
+            b_hi = max(b_hi, b)
+        shift = 0.0
+        if b_lo < 0.0:
+            shift = -b_lo
+        elif b_hi > tmax:
+            shift = tmax - b_hi
+        for i in range(n):
+            u[i] = rows[i, 0] * collective + att[i] + shift
+    k = 1.0
+    for i in range(n):
+        yi = rows[i, 3] * tz
+        if yi > 0.0:
+            room = tmax - u[i]
+            if room < k * yi:
+                k = max(room, 0.0) / yi
+        elif yi < 0.0:
+            room = u[i]
+            if room < -k * yi:
+                k = max(room, 0.0) / -yi
+    for i in range(n):
+        t = u[i] + k * (rows[i, 3] * tz)
+        out[i] = 0.0 if t < 0.0 else (tmax if t > tmax else t)
+
+
 class Mixer:
     """Control allocation: (collective N, torque Nm x3) -> per-rotor thrust (N), saturating.
 
     Allocation ``[T, tau_x, tau_y, tau_z]^T = A t`` with rows ``1``, ``y_i``, ``-x_i`` and
     ``-s_i c`` (positions relative to the CoM; ``s_i = +1`` counter-clockwise from above gives a
-    negative reaction yaw torque).  The mixer uses the Moore-Penrose pseudo-inverse of ``A``.
+    negative reaction yaw torque).  The mixer uses the Moore-Penrose pseudo-inverse of ``A``;
+    the saturation law is the compiled :func:`_mix`, shared with :class:`ControllerBatch`.
     """
 
-    __slots__ = ("_col", "_n", "_pitch", "_roll", "_rows", "_tmax", "_yaw")
+    __slots__ = ("n", "rows", "tmax")
 
     def __init__(
         self,
@@ -169,57 +237,151 @@ class Mixer:
         )
         if np.linalg.matrix_rank(a) < 4:
             raise ValueError("rotor layout cannot produce independent thrust, roll, pitch and yaw")
-        p = np.linalg.pinv(a)
-        self._n = len(pos)
-        self._col = p[:, 0].tolist()
-        self._roll = p[:, 1].tolist()
-        self._pitch = p[:, 2].tolist()
-        self._yaw = p[:, 3].tolist()
-        self._rows = [tuple(row) for row in p.tolist()]
-        self._tmax = float(max_thrust_per_rotor_n)
+        self.n = len(pos)
+        self.rows = np.ascontiguousarray(np.linalg.pinv(a))  # (n, 4)
+        self.tmax = float(max_thrust_per_rotor_n)
         del com_z_m  # thrust is along body z, so a CoM shift along z creates no moment arm
 
     def mix(self, collective: float, tx: float, ty: float, tz: float) -> list[float]:
         """Per-rotor thrusts within [0, max], roll/pitch prioritised over collective over yaw."""
-        tmax = self._tmax
-        # fast path: the full demand fits
-        out = [c * collective + r * tx + p * ty + y * tz for c, r, p, y in self._rows]
-        if min(out) >= 0.0 and max(out) <= tmax:
-            return out
-        u = [c * collective + r * tx + p * ty for c, r, p, _ in self._rows]
-        if min(u) < 0.0 or max(u) > tmax:
-            att = [r * tx + p * ty for _, r, p, _ in self._rows]
-            span = max(att) - min(att)
-            if span > tmax:  # roll/pitch alone exceed the range: scale it to fit
-                s = tmax / span
-                att = [a * s for a in att]
-            base = [c * collective for c in self._col]
-            # uniform shift (collective change) to bring everything into range
-            b_lo = min(b + a for b, a in zip(base, att, strict=True))
-            b_hi = max(b + a for b, a in zip(base, att, strict=True))
-            shift = 0.0
-            if b_lo < 0.0:
-                shift = -b_lo
-            elif b_hi > tmax:
-                shift = tmax - b_hi
-            u = [b + a + shift for b, a in zip(base, att, strict=True)]
-        k = 1.0
-        yaw = [y * tz for y in self._yaw]
-        for ui, yi in zip(u, yaw, strict=True):
-            if yi > 0.0:
-                room = tmax - ui
-                if room < k * yi:
-                    k = max(room, 0.0) / yi
-            elif yi < 0.0:
-                room = ui
-                if room < -k * yi:
-                    k = max(room, 0.0) / -yi
-        out = [ui + k * yi for ui, yi in zip(u, yaw, strict=True)]
-        return [0.0 if t < 0.0 else (tmax if t > tmax else t) for t in out]
+        out = np.empty(self.n)
+        _mix(self.rows, self.n, self.tmax, collective, tx, ty, tz, out)
+        return out.tolist()
+
+
+# Per-vehicle constants of the cascade, one row per vehicle (PositionController._c order).
+_KP_XY, _KP_Z, _KV_XY, _KV_Z, _KI_XY, _KI_Z, _K_ATT, _K_ATT_YAW, _K_RATE, _K_RATE_YAW = range(10)
+_M, _JX, _JY, _JZ, _VMAX, _F_MIN, _F_MAX, _TAN_TILT, _DT, _IXY_LIM, _IZ_LIM = range(10, 21)
+_NCONST = 21
+
+
+@numba.njit(cache=True)
+def _cascade(c, integ, sat, rows, nrot, tmax, p, v, rmat, w, ref, yaw_ref, integrate, run, out):
+    """The whole cascade for K vehicles (row k of every array = vehicle k; module docstring).
+
+    ``c`` (K, 21) constants, ``integ`` (K, 3) velocity integrals (updated), ``sat`` (K,) set to
+    the thrust-vector saturation, ``rows`` (K, nmax, 4) mixer pseudo-inverses of which the first
+    ``nrot[k]`` rows are used, ``out`` (K, nmax) the rotor thrusts; rows with ``run[k]`` False
+    are left as they are. Each vehicle's arithmetic is its own: the result of a row never
+    depends on the other rows.
+    """
+    for k in range(c.shape[0]):
+        if not run[k]:
+            continue
+        kp_xy = c[k, 0]
+        kp_z = c[k, 1]
+        kv_xy = c[k, 2]
+        kv_z = c[k, 3]
+        ki_xy = c[k, 4]
+        ki_z = c[k, 5]
+        k_att = c[k, 6]
+        k_att_yaw = c[k, 7]
+        k_rate = c[k, 8]
+        k_rate_yaw = c[k, 9]
+        m = c[k, 10]
+        jx = c[k, 11]
+        jy = c[k, 12]
+        jz = c[k, 13]
+        vmax = c[k, 14]
+        f_min = c[k, 15]
+        f_max = c[k, 16]
+        tan_tilt = c[k, 17]
+        dt = c[k, 18]
+        ixy_lim = c[k, 19]
+        iz_lim = c[k, 20]
+        px, py, pz = p[k, 0], p[k, 1], p[k, 2]
+        # --- position P -> velocity command
+        cx = kp_xy * (ref[k, 0] - px)
+        cy = kp_xy * (ref[k, 1] - py)
+        cz = kp_z * (ref[k, 2] - pz)
+        ch = cx * cx + cy * cy
+        if ch > vmax * vmax:
+            s = vmax / math.sqrt(ch)
+            cx *= s
+            cy *= s
+        if cz > vmax:
+            cz = vmax
+        elif cz < -vmax:
+            cz = -vmax
+        ex = ref[k, 3] + cx - v[k, 0]
+        ey = ref[k, 4] + cy - v[k, 1]
+        ez = ref[k, 5] + cz - v[k, 2]
+        # --- velocity PI + feed-forward -> acceleration -> thrust vector
+        fx = m * (ref[k, 6] + kv_xy * ex + ki_xy * integ[k, 0])
+        fy = m * (ref[k, 7] + kv_xy * ey + ki_xy * integ[k, 1])
+        fz = m * (ref[k, 8] + kv_z * ez + ki_z * integ[k, 2] + GRAVITY_MS2)
+        st = False
+        if fz < f_min:
+            fz = f_min
+            st = True
+        elif fz > f_max:
+            fz = f_max
+            st = True
+        fh2 = fx * fx + fy * fy
+        fh_max = fz * tan_tilt
+        room2 = f_max * f_max - fz * fz
+        if room2 < fh_max * fh_max:
+            fh_max = math.sqrt(room2) if room2 > 0.0 else 0.0
+        if fh2 > fh_max * fh_max:
+            s = fh_max / math.sqrt(fh2)
+            fx *= s
+            fy *= s
+            st = True
+        sat[k] = st
+        if integrate[k] and not st:
+            ix = integ[k, 0] + ex * dt
+            iy = integ[k, 1] + ey * dt
+            iz = integ[k, 2] + ez * dt
+            integ[k, 0] = ixy_lim if ix > ixy_lim else (-ixy_lim if ix < -ixy_lim else ix)
+            integ[k, 1] = ixy_lim if iy > ixy_lim else (-ixy_lim if iy < -ixy_lim else iy)
+            integ[k, 2] = iz_lim if iz > iz_lim else (-iz_lim if iz < -iz_lim else iz)
+        # --- desired attitude: b3 along f, heading from yaw_ref
+        fn = math.sqrt(fx * fx + fy * fy + fz * fz)
+        b3x = fx / fn
+        b3y = fy / fn
+        b3z = fz / fn
+        yr = yaw_ref[k]
+        if yr == 0.0:
+            hx, hy = 1.0, 0.0
+        else:
+            hx = math.cos(yr)
+            hy = math.sin(yr)
+        # b2 = normalize(b3 x h), h = (hx, hy, 0)
+        b2x = -b3z * hy
+        b2y = b3z * hx
+        b2z = b3x * hy - b3y * hx
+        n2 = 1.0 / math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z)
+        b2x *= n2
+        b2y *= n2
+        b2z *= n2
+        # b1 = b2 x b3
+        b1x = b2y * b3z - b2z * b3y
+        b1y = b2z * b3x - b2x * b3z
+        b1z = b2x * b3y - b2y * b3x
+        r00, r01, r02 = rmat[k, 0], rmat[k, 1], rmat[k, 2]
+        r10, r11, r12 = rmat[k, 3], rmat[k, 4], rmat[k, 5]
+        r20, r21, r22 = rmat[k, 6], rmat[k, 7], rmat[k, 8]
+        # M = Rd^T R, M_ij = b_i . r_j (r_j = column j of R); e_R = 1/2 vee(M - M^T)
+        erx = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
+        ery = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
+        erz = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
+        # --- attitude P -> body rate command; rate P + gyroscopic term -> torque
+        wx, wy, wz = w[k, 0], w[k, 1], w[k, 2]
+        tx = jx * k_rate * (-k_att * erx - wx) + (jz - jy) * wy * wz
+        ty = jy * k_rate * (-k_att * ery - wy) + (jx - jz) * wz * wx
+        tz = jz * k_rate_yaw * (-k_att_yaw * erz - wz) + (jy - jx) * wx * wy
+        # --- collective: projection of f on the current body z axis
+        coll = fx * r02 + fy * r12 + fz * r22
+        if coll < 0.0:
+            coll = 0.0
+        _mix(rows[k], nrot[k], tmax[k], coll, tx, ty, tz, out[k])
 
 
 class PositionController:
-    """Full cascade from position/velocity/acceleration set-points to rotor thrusts.
+    """Full cascade from position/velocity/acceleration set-points to rotor thrusts (one vehicle).
+
+    The law is the compiled :func:`_cascade`; :class:`ControllerBatch` runs it for many
+    vehicles at once from the controllers' own constants and states.
 
     Args:
         mass_kg: vehicle + payload mass.
@@ -246,6 +408,8 @@ class PositionController:
     ) -> None:
         if not 0.0 < max_tilt_deg < 90.0:
             raise ValueError(f"max_tilt_deg must be in (0, 90), got {max_tilt_deg!r}")
+        if mixer.n != n_rotors:
+            raise ValueError(f"mixer has {mixer.n} rotors, n_rotors is {n_rotors}")
         self.m = float(mass_kg)
         self.jx, self.jy, self.jz = (float(v) for v in inertia_kgm2)
         self.mixer = mixer
@@ -256,30 +420,36 @@ class PositionController:
         self.f_min = config.min_thrust_share * n_rotors * max_thrust_per_rotor_n
         self.vcorr_max = config.max_velocity_correction_ms
         self.i_lim = config.integral_limit_ms2
-        self.ix = 0.0
-        self.iy = 0.0
-        self.iz = 0.0
-        self.saturated = False
         g = gains
-        # everything the hot path needs, unpacked in one go by update()
-        self._c = (
-            g.kp_xy, g.kp_z, g.kv_xy, g.kv_z, g.ki_xy, g.ki_z, g.k_att, g.k_att_yaw,
-            g.k_rate, g.k_rate_yaw, self.m, self.jx, self.jy, self.jz, self.vcorr_max,
-            self.f_min, self.f_max, self.tan_tilt, self.dt,
-            self.i_lim / g.ki_xy, self.i_lim / g.ki_z,
+        self.constants = np.array(
+            (g.kp_xy, g.kp_z, g.kv_xy, g.kv_z, g.ki_xy, g.ki_z, g.k_att, g.k_att_yaw,
+             g.k_rate, g.k_rate_yaw, self.m, self.jx, self.jy, self.jz, self.vcorr_max,
+             self.f_min, self.f_max, self.tan_tilt, self.dt,
+             self.i_lim / g.ki_xy, self.i_lim / g.ki_z),
         )  # fmt: skip
+        self._batch = ControllerBatch([self])
+
+    @property
+    def integrals(self) -> tuple[float, float, float]:
+        """The velocity integrals (x, y, z)."""
+        return tuple(self._batch.integrals[0].tolist())  # type: ignore[return-value]
+
+    @property
+    def saturated(self) -> bool:
+        """Whether the last update saturated the thrust vector."""
+        return bool(self._batch.saturated[0])
 
     def reset_integrators(self) -> None:
         """Zero the velocity integrals (e.g. on arming)."""
-        self.ix = self.iy = self.iz = 0.0
+        self._batch.integrals[:] = 0.0
 
     def update(
         self,
-        p: list[float],
-        v: list[float],
-        rmat: list[float],
-        w: list[float],
-        ref: tuple[float, ...],
+        p: Sequence[float],
+        v: Sequence[float],
+        rmat: Sequence[float],
+        w: Sequence[float],
+        ref: Sequence[float],
         yaw_ref: float,
         integrate: bool = True,
     ) -> list[float]:
@@ -297,88 +467,71 @@ class PositionController:
         Returns:
             per-rotor thrust commands (N).
         """
-        (kp_xy, kp_z, kv_xy, kv_z, ki_xy, ki_z, k_att, k_att_yaw, k_rate, k_rate_yaw,
-         m, jx, jy, jz, vmax, f_min, f_max, tan_tilt, dt, ixy_lim, iz_lim) = self._c  # fmt: skip
-        px, py, pz = p[0], p[1], p[2]
-        # --- position P -> velocity command
-        cx = kp_xy * (ref[0] - px)
-        cy = kp_xy * (ref[1] - py)
-        cz = kp_z * (ref[2] - pz)
-        ch = cx * cx + cy * cy
-        if ch > vmax * vmax:
-            s = vmax / math.sqrt(ch)
-            cx *= s
-            cy *= s
-        if cz > vmax:
-            cz = vmax
-        elif cz < -vmax:
-            cz = -vmax
-        ex = ref[3] + cx - v[0]
-        ey = ref[4] + cy - v[1]
-        ez = ref[5] + cz - v[2]
-        # --- velocity PI + feed-forward -> acceleration -> thrust vector
-        fx = m * (ref[6] + kv_xy * ex + ki_xy * self.ix)
-        fy = m * (ref[7] + kv_xy * ey + ki_xy * self.iy)
-        fz = m * (ref[8] + kv_z * ez + ki_z * self.iz + GRAVITY_MS2)
-        sat = False
-        if fz < f_min:
-            fz = f_min
-            sat = True
-        elif fz > f_max:
-            fz = f_max
-            sat = True
-        fh2 = fx * fx + fy * fy
-        fh_max = fz * tan_tilt
-        room2 = f_max * f_max - fz * fz
-        if room2 < fh_max * fh_max:
-            fh_max = math.sqrt(room2) if room2 > 0.0 else 0.0
-        if fh2 > fh_max * fh_max:
-            s = fh_max / math.sqrt(fh2)
-            fx *= s
-            fy *= s
-            sat = True
-        self.saturated = sat
-        if integrate and not sat:
-            ix = self.ix + ex * dt
-            iy = self.iy + ey * dt
-            iz = self.iz + ez * dt
-            self.ix = ixy_lim if ix > ixy_lim else (-ixy_lim if ix < -ixy_lim else ix)
-            self.iy = ixy_lim if iy > ixy_lim else (-ixy_lim if iy < -ixy_lim else iy)
-            self.iz = iz_lim if iz > iz_lim else (-iz_lim if iz < -iz_lim else iz)
-        # --- desired attitude: b3 along f, heading from yaw_ref
-        fn = math.sqrt(fx * fx + fy * fy + fz * fz)
-        b3x = fx / fn
-        b3y = fy / fn
-        b3z = fz / fn
-        if yaw_ref == 0.0:
-            hx, hy = 1.0, 0.0
-        else:
-            hx = math.cos(yaw_ref)
-            hy = math.sin(yaw_ref)
-        # b2 = normalize(b3 x h), h = (hx, hy, 0)
-        b2x = -b3z * hy
-        b2y = b3z * hx
-        b2z = b3x * hy - b3y * hx
-        n2 = 1.0 / math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z)
-        b2x *= n2
-        b2y *= n2
-        b2z *= n2
-        # b1 = b2 x b3
-        b1x = b2y * b3z - b2z * b3y
-        b1y = b2z * b3x - b2x * b3z
-        b1z = b2x * b3y - b2y * b3x
-        r00, r01, r02, r10, r11, r12, r20, r21, r22 = rmat
-        # M = Rd^T R, M_ij = b_i . r_j (r_j = column j of R); e_R = 1/2 vee(M - M^T)
-        erx = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
-        ery = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
-        erz = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
-        # --- attitude P -> body rate command; rate P + gyroscopic term -> torque
-        wx, wy, wz = w[0], w[1], w[2]
-        tx = jx * k_rate * (-k_att * erx - wx) + (jz - jy) * wy * wz
-        ty = jy * k_rate * (-k_att * ery - wy) + (jx - jz) * wz * wx
-        tz = jz * k_rate_yaw * (-k_att_yaw * erz - wz) + (jy - jx) * wx * wy
-        # --- collective: projection of f on the current body z axis
-        coll = fx * r02 + fy * r12 + fz * r22
-        if coll < 0.0:
-            coll = 0.0
-        return self.mixer.mix(coll, tx, ty, tz)
+        b = self._batch
+        out = b.update(
+            np.asarray(p, dtype=float)[None, :3],
+            np.asarray(v, dtype=float)[None, :3],
+            np.asarray(rmat, dtype=float)[None, :9],
+            np.asarray(w, dtype=float)[None, :3],
+            np.asarray(ref, dtype=float)[None, :9],
+            np.array([bool(integrate)]),
+            np.array([float(yaw_ref)]),
+        )
+        return out[0, : self.mixer.n].tolist()
+
+
+class ControllerBatch:
+    """The cascades of K vehicles, stepped together (one compiled call per control step).
+
+    Built from :class:`PositionController` objects (their constants, mixers and current
+    integrals); row k of every array is vehicle k. :meth:`select` keeps a subset of the rows
+    (vehicles that have finished leave the batch).
+    """
+
+    def __init__(self, controllers: Sequence[PositionController]) -> None:
+        if not controllers:
+            raise ValueError("ControllerBatch needs at least one controller")
+        k = len(controllers)
+        nmax = max(c.mixer.n for c in controllers)
+        self.constants = np.stack([c.constants for c in controllers])
+        self.rows = np.zeros((k, nmax, 4))
+        for i, c in enumerate(controllers):
+            self.rows[i, : c.mixer.n] = c.mixer.rows
+        self.n_rotors = np.array([c.mixer.n for c in controllers], dtype=np.int64)
+        self.tmax = np.array([c.mixer.tmax for c in controllers])
+        self.integrals = np.zeros((k, 3))
+        self.saturated = np.zeros(k, dtype=np.bool_)
+        self._out = np.zeros((k, nmax))
+        self._yaw0 = np.zeros(k)
+        self._all = np.ones(k, dtype=np.bool_)
+
+    def select(self, keep: np.ndarray) -> None:
+        """Keep only the vehicles ``keep`` (indices or a boolean mask), in that order."""
+        for name in ("constants", "rows", "n_rotors", "tmax", "integrals", "saturated", "_out",
+                     "_yaw0", "_all"):  # fmt: skip
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
+
+    def update(
+        self,
+        p: np.ndarray,
+        v: np.ndarray,
+        rmat: np.ndarray,
+        w: np.ndarray,
+        ref: np.ndarray,
+        integrate: np.ndarray,
+        yaw_ref: np.ndarray | None = None,
+        run: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Rotor thrust commands (K, n_max) (zero beyond a vehicle's rotors); arrays (K, ...).
+
+        ``p``, ``v`` world position and velocity, ``rmat`` body-to-world rotation row-major
+        (K, 9), ``w`` body rates, ``ref`` the (K, 9) set-points, ``integrate`` (K,) False
+        freezes a vehicle's integrals, ``yaw_ref`` (K,) commanded yaw (default 0), ``run``
+        (K,) the vehicles to update (default all; the others keep their state and output).
+        """
+        _cascade(
+            self.constants, self.integrals, self.saturated, self.rows, self.n_rotors, self.tmax,
+            p, v, rmat, w, ref, self._yaw0 if yaw_ref is None else yaw_ref, integrate,
+            self._all if run is None else run, self._out,
+        )  # fmt: skip
+        return self._out

@@ -2,9 +2,9 @@
 
 A mission is compiled (:meth:`Mission.build`) into a :class:`Trajectory`: a sequence of
 straight-line segments, each flown rest-to-rest with a trapezoidal speed profile (limited
-acceleration, limited speed), plus holds.  ``Trajectory.sample(t)`` returns the position,
-velocity and acceleration set-point (world ENU, m, m/s, m/s^2) and the phase index; it is
-called once per control step, so it is written in plain floats with a cached segment pointer.
+acceleration, limited speed), plus holds.  ``Trajectory.sample_array(t)`` returns the
+position, velocity and acceleration set-points (world ENU, m, m/s, m/s^2) and the phase
+indices at an array of times (the runner samples blocks of control steps).
 
 Phases (``PHASES``): ``idle_before`` (on the ground, motors off), ``takeoff`` (vertical to the
 take-off height), ``climb`` (vertical to the mission altitude), ``accelerate`` / ``cruise`` /

@@ -2,11 +2,11 @@
 
 A :class:`TrajectoryBuilder` appends segments (each flown with a trapezoidal speed profile:
 limited acceleration, limited speed) and holds; :meth:`TrajectoryBuilder.build` gives the
-:class:`Trajectory`, whose ``sample(t)`` returns the position, velocity and acceleration
-set-point (world ENU) and the phase index once per control step (plain floats, cached segment
-pointer). Missions (:mod:`sim.flight.mission`) are built from these pieces, and so can custom
-missions (the Experiment 1 replays). Phase codes index :data:`PHASES`
-(:data:`sim.phases.MISSION_PHASES`).
+:class:`Trajectory`, whose ``sample_array(t)`` returns the position, velocity and acceleration
+set-points (world ENU) and the phase indices at many times in one call (the runner samples a
+block of control steps at a time), ``sample(t)`` one of them. Missions
+(:mod:`sim.flight.mission`) are built from these pieces, and so can custom missions (the
+Experiment 1 replays). Phase codes index :data:`PHASES` (:data:`sim.phases.MISSION_PHASES`).
 """
 
 from __future__ import annotations
@@ -156,7 +156,6 @@ class Trajectory:
 
     def __init__(self, segments: list[_Segment], land_speed_ms: float, labels: list[str]) -> None:
         self._seg = segments
-        self._k = 0
         last = segments[-1]
         self.start = segments[0].p0
         self.end_time = last.t0 + last.t_end
@@ -171,44 +170,71 @@ class Trajectory:
             for s, lab in zip(segments, labels, strict=True)
         ]
 
+        # the segments as arrays, for :meth:`sample_array`
+        self._t0 = np.array([s.t0 for s in segments])
+        self._seg_num = np.array(
+            [(s.t_acc, s.t_dec, s.t_end, s.vmax, s.amax, s.length) for s in segments]
+        )
+        self._p0 = np.array([s.p0 for s in segments])
+        self._u = np.array([s.u for s in segments])
+        self._phases = np.array([s.phases for s in segments], dtype=np.int8)
+
     def reset(self) -> None:
-        """Rewind the cached segment pointer (sampling must then restart from t = 0)."""
-        self._k = 0
+        """Kept for callers of the former stateful sampler; sampling is stateless now."""
 
     def sample(self, t: float) -> tuple[tuple[float, ...], int]:
-        """Set-point at time ``t`` (non-decreasing between calls): (9-tuple, phase index)."""
-        seg = self._seg
-        k = self._k
-        n = len(seg)
-        while k < n - 1 and t >= seg[k + 1].t0:
-            k += 1
-        self._k = k
-        s = seg[k]
-        tau = t - s.t0
-        if k == n - 1 and tau >= s.t_end:
-            # after the end of the landing segment: keep descending until touchdown
+        """Set-point at time ``t``: (9-tuple, phase index); :meth:`sample_array` of one time."""
+        ref, ph = self.sample_array(np.array([float(t)]))
+        return tuple(ref[0].tolist()), int(ph[0])
+
+    def sample_array(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Set-points at the times ``t`` (1-D): ``(ref (n, 9), phase (n,) int8)``.
+
+        ``ref`` = position, velocity, acceleration (world ENU) of the trapezoidal profile of the
+        segment running at each time; after the end of the landing segment the set-point keeps
+        descending at ``land_speed_ms`` until touchdown. Elementwise: each time's set-point is
+        the same whatever the other times.
+        """
+        t = np.asarray(t, dtype=float)
+        n = len(self._seg)
+        k = np.searchsorted(self._t0[1:], t, side="right")
+        t_acc, t_dec, t_end, vmax, a, length = (self._seg_num[k, j] for j in range(6))
+        ph3 = self._phases[k]
+        tau = t - self._t0[k]
+        c0 = tau <= 0.0
+        c1 = tau < t_acc
+        c2 = tau < t_dec
+        c3 = tau < t_end
+        r = t_end - tau
+        d_a = 0.5 * a * t_acc * t_acc
+        zero = np.zeros_like(tau)
+        dist = np.select(
+            [c0, c1, c2, c3],
+            [zero, 0.5 * a * tau * tau, d_a + vmax * (tau - t_acc), length - 0.5 * a * r * r],
+            length,
+        )
+        vel = np.select([c0, c1, c2, c3], [zero, a * tau, vmax, a * r], zero)
+        acc = np.select([c0, c1, c2, c3], [np.where(length > 0.0, a, 0.0), a, zero, -a], zero)
+        ph = np.select([c0 | c1, c2], [ph3[:, 0], ph3[:, 1]], ph3[:, 2]).astype(np.int8)
+        u = self._u[k]
+        p = self._p0[k]
+        ref = np.empty((len(t), 9))
+        for j in range(3):
+            ref[:, j] = p[:, j] + u[:, j] * dist
+            ref[:, 3 + j] = u[:, j] * vel
+            ref[:, 6 + j] = u[:, j] * acc
+        # after the end of the landing segment: keep descending until touchdown
+        tail = (k == n - 1) & (tau >= t_end)
+        if tail.any():
             g = self.goal
-            return (g[0], g[1], g[2] - self.land_speed_ms * (tau - s.t_end), 0.0, 0.0,
-                    -self.land_speed_ms, 0.0, 0.0, 0.0), LAND  # fmt: skip
-        a = s.amax
-        if tau <= 0.0:
-            dist, vel, acc, ph = 0.0, 0.0, 0.0, s.phases[0]
-            if s.length > 0.0:
-                acc = a
-        elif tau < s.t_acc:
-            dist, vel, acc, ph = 0.5 * a * tau * tau, a * tau, a, s.phases[0]
-        elif tau < s.t_dec:
-            d_a = 0.5 * a * s.t_acc * s.t_acc
-            dist, vel, acc, ph = d_a + s.vmax * (tau - s.t_acc), s.vmax, 0.0, s.phases[1]
-        elif tau < s.t_end:
-            r = s.t_end - tau
-            dist, vel, acc, ph = s.length - 0.5 * a * r * r, a * r, -a, s.phases[2]
-        else:
-            dist, vel, acc, ph = s.length, 0.0, 0.0, s.phases[2]
-        ux, uy, uz = s.u
-        p = s.p0
-        return (p[0] + ux * dist, p[1] + uy * dist, p[2] + uz * dist, ux * vel, uy * vel,
-                uz * vel, ux * acc, uy * acc, uz * acc), ph  # fmt: skip
+            ls = self.land_speed_ms
+            ref[tail] = 0.0
+            ref[tail, 0] = g[0]
+            ref[tail, 1] = g[1]
+            ref[tail, 2] = g[2] - ls * (tau[tail] - t_end[tail])
+            ref[tail, 5] = -ls
+            ph[tail] = LAND
+        return ref, ph
 
 
 class TrajectoryBuilder:

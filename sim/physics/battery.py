@@ -19,12 +19,17 @@ Depleted when the loaded terminal voltage falls to n_cells * cutoff_v_per_cell, 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import NamedTuple
+
+import numba
+import numpy as np
 
 from sim.physics.constants import KELVIN_OFFSET, SECONDS_PER_HOUR
 from sim.vehicle.spec import BatterySpec
 
 __all__ = [
+    "BatteryBank",
     "BatteryStep",
     "TheveninBattery",
     "capacity_factor",
@@ -33,16 +38,19 @@ __all__ = [
     "solve_current",
 ]
 
+# The step equations are compiled scalar kernels (numba, IEEE arithmetic as in Python): the
+# single battery (:class:`TheveninBattery`) and the batch of K batteries (:class:`BatteryBank`,
+# one per vehicle of the lockstep runner) run the same code, element by element.
 
-def ocv_per_cell(soc: float, spec: BatterySpec) -> float:
-    """Open-circuit voltage per cell (V) at state of charge ``soc`` (clamped to [0, 1])."""
-    xs, ys = spec.ocv_soc, spec.ocv_v_per_cell
+
+@numba.njit(cache=True)
+def _ocv(soc, xs, ys, m):
+    """Per-cell OCV at ``soc``: piecewise-linear in the first ``m`` table points."""
     if soc <= 0.0:
         return ys[0]
     if soc >= 1.0:
-        return ys[-1]
-    # uniform or not: binary search
-    lo, hi = 0, len(xs) - 1
+        return ys[m - 1]
+    lo, hi = 0, m - 1
     while hi - lo > 1:
         mid = (lo + hi) >> 1
         if xs[mid] <= soc:
@@ -51,6 +59,66 @@ def ocv_per_cell(soc: float, spec: BatterySpec) -> float:
             hi = mid
     x0 = xs[lo]
     return ys[lo] + (soc - x0) / (xs[hi] - x0) * (ys[hi] - ys[lo])
+
+
+@numba.njit(cache=True)
+def _solve_current(power_w, emf_v, r0_ohm):
+    """Smaller root of R0 I^2 - E I + P = 0; NaN if the power exceeds E^2 / (4 R0)."""
+    if r0_ohm <= 0.0:
+        return power_w / emf_v
+    disc = emf_v * emf_v - 4.0 * r0_ohm * power_w
+    if disc < 0.0:
+        return math.nan
+    return 2.0 * power_w / (emf_v + math.sqrt(disc))
+
+
+@numba.njit(cache=True)
+def _advance(soc, v_rc, current, dt, cap_as, r1, tau):
+    """Coulomb count and exact RC relaxation over ``dt`` at constant current: (soc, v_rc)."""
+    soc -= current * dt / cap_as
+    if soc < 0.0:
+        soc = 0.0
+    if tau > 0.0:
+        a = math.exp(-dt / tau)
+        v_rc = v_rc * a + current * r1 * (1.0 - a)
+    else:
+        v_rc = current * r1
+    return soc, v_rc
+
+
+@numba.njit(cache=True)
+def _step_power(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, cap_as, cutoff_v):
+    """One constant-power step (module docstring): (V, I, soc, v_rc, depleted)."""
+    e = n_cells * _ocv(soc, xs, ys, m) - v_rc
+    current = _solve_current(power_w, e, r0)
+    if math.isnan(current):
+        # cannot be delivered: report the maximum-power point, do not advance the charge
+        current = e / (2.0 * r0)
+        return e - r0 * current, current, soc, v_rc, True
+    v = e - r0 * current
+    soc, v_rc = _advance(soc, v_rc, current, dt, cap_as, r1, tau)
+    return v, current, soc, v_rc, (v <= cutoff_v or soc <= 0.0)
+
+
+@numba.njit(cache=True)
+def _step_power_bank(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, cap, cut, out):
+    """:func:`_step_power` for every battery of a bank; ``out`` (K, 3) = V, I, depleted."""
+    for k in range(soc.shape[0]):
+        v, i, sk, vk, dep = _step_power(
+            soc[k], v_rc[k], power_w[k], dt, n_cells[k], xs[k], ys[k], m[k], r0[k], r1[k],
+            tau[k], cap[k], cut[k],
+        )  # fmt: skip
+        soc[k] = sk
+        v_rc[k] = vk
+        out[k, 0] = v
+        out[k, 1] = i
+        out[k, 2] = 1.0 if dep else 0.0
+
+
+def ocv_per_cell(soc: float, spec: BatterySpec) -> float:
+    """Open-circuit voltage per cell (V) at state of charge ``soc`` (clamped to [0, 1])."""
+    xs = np.asarray(spec.ocv_soc, dtype=float)
+    return float(_ocv(float(soc), xs, np.asarray(spec.ocv_v_per_cell, dtype=float), len(xs)))
 
 
 def capacity_factor(temperature_c: float, spec: BatterySpec) -> float:
@@ -73,12 +141,8 @@ def solve_current(power_w: float, emf_v: float, r0_ohm: float) -> float | None:
 
     Smaller root of R0 I^2 - E I + P = 0; ``None`` if the power exceeds E^2 / (4 R0).
     """
-    if r0_ohm <= 0.0:
-        return power_w / emf_v
-    disc = emf_v * emf_v - 4.0 * r0_ohm * power_w
-    if disc < 0.0:
-        return None
-    return 2.0 * power_w / (emf_v + math.sqrt(disc))
+    i = float(_solve_current(float(power_w), float(emf_v), float(r0_ohm)))
+    return None if math.isnan(i) else i
 
 
 class BatteryStep(NamedTuple):
@@ -101,6 +165,8 @@ class TheveninBattery:
         "_r0",
         "_r1",
         "_tau",
+        "_xs",
+        "_ys",
         "soc",
         "spec",
         "temperature_c",
@@ -120,6 +186,8 @@ class TheveninBattery:
         self._cap_as = spec.capacity_ah * capacity_factor(temperature_c, spec) * SECONDS_PER_HOUR
         self._n = spec.cells_series
         self._cutoff_v = spec.cells_series * spec.cutoff_v_per_cell
+        self._xs = np.asarray(spec.ocv_soc, dtype=float)
+        self._ys = np.asarray(spec.ocv_v_per_cell, dtype=float)
         self.soc = float(soc0)
         self.v_rc = 0.0
 
@@ -150,34 +218,66 @@ class TheveninBattery:
 
     def emf(self) -> float:
         """OCV of the pack minus the RC-pair voltage (V)."""
-        return self._n * ocv_per_cell(self.soc, self.spec) - self.v_rc
-
-    def _advance(self, current: float, dt: float) -> None:
-        self.soc -= current * dt / self._cap_as
-        if self.soc < 0.0:
-            self.soc = 0.0
-        if self._tau > 0.0:
-            a = math.exp(-dt / self._tau)
-            self.v_rc = self.v_rc * a + current * self._r1 * (1.0 - a)
-        else:
-            self.v_rc = current * self._r1
+        return self._n * float(_ocv(self.soc, self._xs, self._ys, len(self._xs))) - self.v_rc
 
     def step_power(self, power_w: float, dt: float) -> BatteryStep:
         """Deliver ``power_w`` (W, >= 0) for ``dt`` seconds; returns V, I held over the step."""
-        e = self.emf()
-        current = solve_current(power_w, e, self._r0)
-        if current is None:
-            # cannot be delivered: report the maximum-power point, do not advance the charge
-            current = e / (2.0 * self._r0)
-            return BatteryStep(e - self._r0 * current, current, self.soc, True)
-        v = e - self._r0 * current
-        self._advance(current, dt)
-        depleted = v <= self._cutoff_v or self.soc <= 0.0
-        return BatteryStep(v, current, self.soc, depleted)
+        v, i, self.soc, self.v_rc, dep = _step_power(
+            self.soc, self.v_rc, float(power_w), float(dt), self._n, self._xs, self._ys,
+            len(self._xs), self._r0, self._r1, self._tau, self._cap_as, self._cutoff_v,
+        )  # fmt: skip
+        return BatteryStep(v, i, self.soc, dep)
 
     def step_current(self, current_a: float, dt: float) -> BatteryStep:
         """Draw a constant ``current_a`` (A) for ``dt`` seconds (coulomb counting)."""
         v = self.emf() - self._r0 * current_a
-        self._advance(current_a, dt)
+        self.soc, self.v_rc = _advance(
+            self.soc, self.v_rc, float(current_a), float(dt), self._cap_as, self._r1, self._tau
+        )
         depleted = v <= self._cutoff_v or self.soc <= 0.0
         return BatteryStep(v, current_a, self.soc, depleted)
+
+
+class BatteryBank:
+    """K independent Thevenin batteries stepped in one compiled call (one per vehicle).
+
+    Built from :class:`TheveninBattery` objects (their parameters and current state); each
+    element runs :class:`TheveninBattery`'s own step, so a bank's battery k evolves exactly
+    as the single battery would. :meth:`select` keeps a subset.
+    """
+
+    _FIELDS = ("soc", "v_rc", "n_cells", "xs", "ys", "m", "r0", "r1", "tau", "cap", "cut")
+
+    def __init__(self, batteries: Sequence[TheveninBattery]) -> None:
+        if not batteries:
+            raise ValueError("BatteryBank needs at least one battery")
+        mmax = max(len(b._xs) for b in batteries)
+        self.xs = np.zeros((len(batteries), mmax))
+        self.ys = np.zeros((len(batteries), mmax))
+        for k, b in enumerate(batteries):
+            self.xs[k, : len(b._xs)] = b._xs
+            self.ys[k, : len(b._ys)] = b._ys
+        self.m = np.array([len(b._xs) for b in batteries], dtype=np.int64)
+        self.soc = np.array([b.soc for b in batteries])
+        self.v_rc = np.array([b.v_rc for b in batteries])
+        self.n_cells = np.array([float(b._n) for b in batteries])
+        self.r0 = np.array([b._r0 for b in batteries])
+        self.r1 = np.array([b._r1 for b in batteries])
+        self.tau = np.array([b._tau for b in batteries])
+        self.cap = np.array([b._cap_as for b in batteries])
+        self.cut = np.array([b._cutoff_v for b in batteries])
+
+    def select(self, keep: np.ndarray) -> None:
+        """Keep only the batteries ``keep`` (indices or a boolean mask), in that order."""
+        for name in self._FIELDS:
+            setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
+
+    def step_power(self, power_w: np.ndarray, dt: float) -> tuple[np.ndarray, ...]:
+        """Every battery delivers its ``power_w[k]`` for ``dt``: arrays (V, I, soc, depleted)."""
+        out = np.empty((len(self.soc), 3))
+        _step_power_bank(
+            self.soc, self.v_rc, np.ascontiguousarray(power_w, dtype=float), float(dt),
+            self.n_cells, self.xs, self.ys, self.m, self.r0, self.r1, self.tau, self.cap,
+            self.cut, out,
+        )  # fmt: skip
+        return out[:, 0], out[:, 1], self.soc.copy(), out[:, 2] != 0.0

@@ -1,8 +1,10 @@
 """The electrical power chain of a multirotor: rotors -> motors -> ESCs -> battery.
 
-:class:`PowerChain` is the per-step facade used by the runner: all rotors of the vehicle in one
-array call of :func:`rotor_shaft_power` (warm-started inflow solve per rotor), and the rotors'
-in-plane force (:func:`inplane_force_body`) that the runner applies to the body. The
+:class:`PowerChain` is the per-step facade used by the runner: all rotors of a batch of K
+vehicles (sharing rotors and motors) in one array call of :func:`rotor_shaft_power`
+(warm-started inflow solve per rotor), a :class:`sim.physics.battery.BatteryBank`, and the
+rotors' in-plane force that the runner applies to the body (:func:`inplane_force_body`, and
+:meth:`PowerChain.inplane_force_batch` for a batch). The
 quasi-steady path (:mod:`sim.physics.quasi_steady`: trim, calibration states) is built from the
 same functions.
 
@@ -26,7 +28,6 @@ Per rotor i with thrust T_i, and the vehicle's air-relative velocity in the body
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -45,14 +46,16 @@ from sim.physics.aero import (
     wake_skew_sin2,
 )
 from sim.physics.atmosphere import Environment
-from sim.physics.battery import TheveninBattery
+from sim.physics.battery import BatteryBank, TheveninBattery
 from sim.physics.powertrain import esc_input_power, motor_input
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
     "PowerChain",
+    "PowerChainBatch",
     "PowerSample",
     "inplane_force_body",
+    "power_chain_key",
     "rotor_shaft_power",
 ]
 
@@ -68,6 +71,14 @@ class PowerSample(NamedTuple):
     profile_power_w: float
     soc: float
     depleted: bool
+
+
+def _row_sum(a: np.ndarray) -> np.ndarray:
+    """Sum over the last axis in a fixed left-to-right order (independent of the batch)."""
+    out = a[..., 0].copy()
+    for j in range(1, a.shape[-1]):
+        out += a[..., j]
+    return out
 
 
 def rotor_shaft_power(
@@ -133,29 +144,158 @@ def inplane_force_body(spec: PlatformSpec, thrust_n, v_air_body, rho):
         rot.solidity, rot.blade_cd0, rot.thrust_coefficient, rot.rotor_drag_coefficient
     )
     hx, hy = rotor_inplane_force(t, tip, v_air_body[0], v_air_body[1], c)
-    return np.sum(hx, axis=-1)[()], np.sum(hy, axis=-1)[()]
+    return _row_sum(hx)[()], _row_sum(hy)[()]
+
+
+def power_chain_key(spec: PlatformSpec) -> tuple:
+    """What vehicles must share to be stepped by one :class:`PowerChain` (rotors and motors)."""
+    return (
+        spec.n_rotors,
+        spec.rotor,
+        spec.motor,
+        spec.disc_area_per_rotor_m2,
+        spec.rotor_radius_m,
+        tuple(map(tuple, np.asarray(spec.rotor_xy, dtype=float).tolist())),
+    )
+
+
+class PowerChainBatch(NamedTuple):
+    """One step of a batch of power chains: arrays of length K (see :class:`PowerSample`)."""
+
+    voltage_v: np.ndarray
+    current_a: np.ndarray
+    electrical_power_w: np.ndarray
+    shaft_power_w: np.ndarray
+    induced_power_w: np.ndarray
+    profile_power_w: np.ndarray
+    soc: np.ndarray
+    depleted: np.ndarray
 
 
 class PowerChain:
-    """Stateful rotors -> motors -> ESC -> battery chain, stepped by the runner."""
+    """Stateful rotors -> motors -> ESC -> battery chains of K vehicles, stepped together.
+
+    ``PowerChain(spec, env, soc0)`` is one vehicle; :meth:`batch` builds K vehicles that share
+    rotors and motors (:func:`power_chain_key`; batteries, avionics and environments are per
+    vehicle). Row k of every array is vehicle k, and its numbers are the ones it would get
+    alone: every operation is elementwise or a fixed-order sum over its own rotors.
+    """
 
     def __init__(self, spec: PlatformSpec, env: Environment, soc0: float = 1.0) -> None:
+        self._init([spec], [env], [soc0])
+
+    @classmethod
+    def batch(
+        cls,
+        specs: Sequence[PlatformSpec],
+        envs: Sequence[Environment],
+        soc0: Sequence[float],
+    ) -> PowerChain:
+        """K vehicles' chains (``specs``, ``envs``, ``soc0`` of equal length K >= 1)."""
+        if not (len(specs) == len(envs) == len(soc0) >= 1):
+            raise ValueError("PowerChain.batch needs specs, envs and soc0 of one length >= 1")
+        keys = {power_chain_key(s) for s in specs}
+        if len(keys) > 1:
+            raise ValueError("PowerChain.batch: the vehicles must share rotors and motors")
+        pc = cls.__new__(cls)
+        pc._init(list(specs), list(envs), list(soc0))
+        return pc
+
+    def _init(self, specs: list, envs: list, soc0: list) -> None:
+        spec = specs[0]
         self.spec = spec
-        self.env = env
-        self.battery = TheveninBattery(spec.battery, env.temperature_c, soc0)
+        self.env = envs[0]
+        self._specs, self._envs = specs, envs
         self._n = spec.n_rotors
-        self._guess = np.ones(self._n)
         m = spec.motor
         self._motor = (m.kv_si, m.resistance_ohm, m.no_load_current_a)
         self._esc = m.esc_efficiency
-        self._avionics = spec.avionics_power_w
-        self.depleted = False
+        self._avionics = np.array([s.avionics_power_w for s in specs], dtype=float)
+        self.reset_all(soc0)
+
+    def reset_all(self, soc0: Sequence[float]) -> None:
+        """Fresh batteries at ``soc0`` (one per vehicle), inflow warm starts cleared."""
+        self.batteries = [
+            TheveninBattery(s.battery, e.temperature_c, float(q))
+            for s, e, q in zip(self._specs, self._envs, soc0, strict=True)
+        ]
+        self.bank = BatteryBank(self.batteries)
+        k = len(self._specs)
+        self._guess = np.ones((k, self._n))
+        self.depleted_all = np.zeros(k, dtype=np.bool_)
 
     def reset(self, soc0: float = 1.0) -> None:
-        """Restore a fresh battery at ``soc0`` and clear the inflow warm starts."""
-        self.battery = TheveninBattery(self.spec.battery, self.env.temperature_c, soc0)
-        self._guess = np.ones(self._n)
-        self.depleted = False
+        """Restore fresh batteries at ``soc0`` and clear the inflow warm starts."""
+        self.reset_all([soc0] * len(self._specs))
+
+    @property
+    def depleted(self) -> bool:
+        """Whether (every vehicle's) battery has been depleted."""
+        return bool(self.depleted_all.all())
+
+    @property
+    def battery(self) -> TheveninBattery:
+        """The battery of a one-vehicle chain, with its current state."""
+        if len(self._specs) != 1:
+            raise ValueError("battery is for a one-vehicle PowerChain; use .bank")
+        b = self.batteries[0]
+        b.soc, b.v_rc = float(self.bank.soc[0]), float(self.bank.v_rc[0])
+        return b
+
+    def select(self, keep: np.ndarray) -> None:
+        """Keep only the vehicles ``keep`` (indices or a boolean mask), in that order."""
+        idx = np.arange(len(self._specs))[keep]
+        self._specs = [self._specs[i] for i in idx]
+        self._envs = [self._envs[i] for i in idx]
+        self.batteries = [self.batteries[i] for i in idx]
+        self.bank.select(idx)
+        self._avionics = self._avionics[idx]
+        self._guess = np.ascontiguousarray(self._guess[idx])
+        self.depleted_all = self.depleted_all[idx]
+
+    def step_batch(
+        self, thrusts_n: np.ndarray, v_air_body: np.ndarray, rho: np.ndarray, dt: float
+    ) -> PowerChainBatch:
+        """Advance every chain by ``dt`` s: thrusts (K, n), air-relative velocity (K, 3) body.
+
+        ``v_air_body`` is each vehicle's velocity relative to the air in its body frame
+        (z = thrust axis; body rotation is neglected, all rotors see the same velocity);
+        ``rho`` (K,) the air density. Returns battery terminal V, I and power, and the summed
+        shaft, induced and profile power of each vehicle's rotors. The inflow solve of a rotor
+        is warm-started from its previous root in climb and level flight.
+        """
+        t = np.asarray(thrusts_n, dtype=float)
+        vb = np.asarray(v_air_body, dtype=float)
+        vx, vy, vz = vb[:, 0], vb[:, 1], vb[:, 2]
+        vxy = np.sqrt(vx * vx + vy * vy)
+        moving = vxy > 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            flow = np.stack(
+                [np.where(moving, vx / vxy, 1.0), np.where(moving, vy / vxy, 0.0)], axis=-1
+            )
+        rho_c = np.asarray(rho, dtype=float)[:, None]
+        shaft, p_ind, p_pro, omega, r = rotor_shaft_power(
+            self.spec, t, vxy[:, None], vz[:, None], rho_c, self._guess, flow
+        )
+        climb = vz >= 0.0
+        if climb.all():
+            self._guess = r
+        else:
+            self._guess = np.where(climb[:, None], r, self._guess)
+        p_motor = motor_input(shaft, omega, *self._motor)[0]
+        p_batt = esc_input_power(_row_sum(p_motor), self._esc) + self._avionics
+        volt, amp, soc, dep = self.bank.step_power(p_batt, dt)
+        self.depleted_all = self.depleted_all | dep
+        return PowerChainBatch(
+            volt,
+            amp,
+            volt * amp,
+            _row_sum(shaft),
+            _row_sum(p_ind),
+            _row_sum(p_pro),
+            soc,
+            self.depleted_all.copy(),
+        )
 
     def step(
         self,
@@ -164,38 +304,23 @@ class PowerChain:
         rho: float,
         dt: float,
     ) -> PowerSample:
-        """Advance the chain by ``dt`` seconds at the given rotor thrusts and airspeed.
+        """:meth:`step_batch` of a one-vehicle chain, as floats."""
+        if len(self._specs) != 1:
+            raise ValueError("step is for a one-vehicle PowerChain; use step_batch")
+        b = self.step_batch(
+            np.asarray(thrusts_n, dtype=float)[None, :],
+            np.asarray(v_air_body, dtype=float)[None, :],
+            np.array([float(rho)]),
+            dt,
+        )
+        return PowerSample(*(bool(v[0]) if i == 7 else float(v[0]) for i, v in enumerate(b)))
 
-        ``v_air_body`` is the vehicle's velocity relative to the air in the body frame
-        (z = thrust axis; body rotation is neglected, all rotors see the same velocity).
-        Returns battery terminal V, I and power, and the summed shaft, induced and profile
-        power of the rotors. The inflow solve of a rotor is warm-started from its previous
-        root in climb and level flight.
-        """
-        vx, vy, vz = v_air_body
-        t = np.asarray(thrusts_n, dtype=float)
-        vxy = math.sqrt(vx * vx + vy * vy)
-        flow = (vx / vxy, vy / vxy) if vxy > 0.0 else (1.0, 0.0)
-        shaft, p_ind, p_pro, omega, r = rotor_shaft_power(
-            self.spec, t, vxy, vz, rho, self._guess, flow
-        )
-        if vz >= 0.0:
-            self._guess = r
-        p_motor = motor_input(shaft, omega, *self._motor)[0]
-        p_batt = esc_input_power(sum(p_motor.tolist()), self._esc) + self._avionics
-        bs = self.battery.step_power(p_batt, dt)
-        if bs.depleted:
-            self.depleted = True
-        return PowerSample(
-            bs.voltage_v,
-            bs.current_a,
-            bs.voltage_v * bs.current_a,
-            sum(shaft.tolist()),
-            sum(p_ind.tolist()),
-            sum(p_pro.tolist()),
-            bs.soc,
-            self.depleted,
-        )
+    def inplane_force_batch(
+        self, thrusts_n: np.ndarray, v_air_body: np.ndarray, rho: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Each vehicle's total in-plane rotor force (N, body x and y; arrays (K,))."""
+        vb = (v_air_body[:, 0:1], v_air_body[:, 1:2])
+        return inplane_force_body(self.spec, thrusts_n, vb, np.asarray(rho)[:, None])
 
     def inplane_force_body(
         self,
