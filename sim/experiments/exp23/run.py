@@ -40,7 +40,7 @@ import pandas as pd
 
 from sim.experiments.exp23.points import Point, wind_enu
 from sim.flight.mission import StraightMission
-from sim.flight.runner import InfeasibleError, Result, SimConfig, simulate
+from sim.flight.runner import Job, Result, SimConfig, simulate_batch
 from sim.flight.status import ExitStatus
 from sim.io import write_csv_atomic
 from sim.physics.atmosphere import Environment
@@ -165,19 +165,12 @@ def real_pack_replay(spec: PlatformSpec, temperature_c: float, log: pd.DataFrame
     )
 
 
-def run_point(
-    point: Point,
-    mission_cfg: Mapping[str, Any],
-    capacity_factor: float,
-    spec: PlatformSpec | None = None,
-) -> dict:
-    """Fly one point (see module docstring) and return its CSV row as a dict.
-
-    ``spec`` overrides the platform named by the point (tests use a smaller pack).
-    """
+def _job(
+    point: Point, mission_cfg: Mapping[str, Any], capacity_factor: float, spec: PlatformSpec
+) -> tuple[Job, Environment]:
+    """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``)."""
     if not (math.isfinite(capacity_factor) and capacity_factor >= 1.0):
         raise ValueError(f"capacity_factor must be >= 1, got {capacity_factor!r}")
-    spec = spec if spec is not None else load_platform(point.platform)
     env = environment_for(point, float(mission_cfg["heading_deg"]))
     mission = StraightMission(
         distance_m=float(mission_cfg["distance_m"]),
@@ -185,6 +178,21 @@ def run_point(
         altitude_m=float(mission_cfg["altitude_m"]),
         heading_deg=float(mission_cfg["heading_deg"]),
     )
+    job = Job(
+        _big_battery(spec, capacity_factor),
+        mission,
+        env,
+        seed=point.seed,
+        payload_kg=point.payload_kg,
+        config=SimConfig(power_dt_s=mission_cfg.get("power_dt_s")),
+    )
+    return job, env
+
+
+def _row(
+    point: Point, env: Environment, capacity_factor: float, spec: PlatformSpec, res: Result
+) -> dict:
+    """The CSV row of a flown point (module docstring)."""
     s = point.scenario
     row: dict[str, Any] = {
         "key": point.key,
@@ -203,20 +211,11 @@ def run_point(
     nan = float("nan")
     blank = dict.fromkeys(ROW_COLUMNS[ROW_COLUMNS.index("cruise_energy_wh") :], nan)
     big_tag = f"capacity_x{capacity_factor:g}"
-    try:
-        res = simulate(
-            _big_battery(spec, capacity_factor),
-            mission,
-            env,
-            seed=point.seed,
-            payload_kg=point.payload_kg,
-            config=SimConfig(power_dt_s=mission_cfg.get("power_dt_s")),
-        )
-    except InfeasibleError as exc:
+    if res.status is ExitStatus.INFEASIBLE:
         row.update(
             energy_wh=nan,
             feasible=False,
-            infeasible_reason=f"infeasible: {exc}",
+            infeasible_reason=res.reason,
             exit_status=ExitStatus.INFEASIBLE.value,
             battery="real",
             energy_real_battery_wh=nan,
@@ -259,11 +258,38 @@ def run_point(
     return row
 
 
+def run_point(
+    point: Point,
+    mission_cfg: Mapping[str, Any],
+    capacity_factor: float,
+    spec: PlatformSpec | None = None,
+) -> dict:
+    """Fly one point (see module docstring) and return its CSV row as a dict.
+
+    ``spec`` overrides the platform named by the point (tests use a smaller pack).
+    """
+    spec = spec if spec is not None else load_platform(point.platform)
+    job, env = _job(point, mission_cfg, capacity_factor, spec)
+    res = simulate_batch([job], infeasible="result")[0]
+    return _row(point, env, capacity_factor, spec, res)
+
+
 def run_batch(
     points: Sequence[Point], mission_cfg: Mapping[str, Any], capacity_factor: float
 ) -> pd.DataFrame:
-    """Run the points of one batch in this process; rows in key order."""
-    rows = [run_point(p, mission_cfg, capacity_factor) for p in sorted(points, key=lambda p: p.key)]
+    """Fly the points of one batch in lockstep in this process; rows in key order.
+
+    Each row is the one :func:`run_point` gives (the lockstep runner's results do not
+    depend on the batch).
+    """
+    pts = sorted(points, key=lambda p: p.key)
+    specs = {name: load_platform(name) for name in sorted({p.platform for p in pts})}
+    made = [_job(p, mission_cfg, capacity_factor, specs[p.platform]) for p in pts]
+    results = simulate_batch([job for job, _ in made], infeasible="result")
+    rows = [
+        _row(p, env, capacity_factor, specs[p.platform], res)
+        for p, (_, env), res in zip(pts, made, results, strict=True)
+    ]
     return pd.DataFrame(rows, columns=ROW_COLUMNS)
 
 
