@@ -38,7 +38,7 @@ from sim.experiments.exp1.calibration import (
 )
 from sim.experiments.exp1.replay import FlightReplay, ReplayParams, build_plan, build_replay
 from sim.experiments.exp1.states import measured_states
-from sim.flight.runner import simulate
+from sim.flight.runner import Job, simulate_batch
 from sim.models.paper import paper_energy_wh
 from sim.models.peers import Vehicle, cross_validate, make_peer_models
 from sim.physics.constants import J_PER_WH
@@ -249,13 +249,15 @@ def simulate_flights(
     ``sim_airborne_wh, sim_ground_wh, sim_success, sim_reason, sim_airborne_s, wall_s`` and
     ``sim_<phase>_wh``, ``sim_<phase>_s`` for :data:`PHASES_COMPARED`.
     """
-    rows = []
-    for f in sorted(replays):
+    flights = sorted(replays)
+    jobs = []
+    for f in flights:
         rep, _ = replays[f]
         cal_spec = apply_calibration(spec, calibration, rep.payload_kg)
-        res = simulate(
-            cal_spec, rep.mission, rep.environment, seed=rep.seed, payload_kg=rep.payload_kg
-        )
+        jobs.append(Job(cal_spec, rep.mission, rep.environment, rep.seed, rep.payload_kg))
+    rows = []
+    for f, res in zip(flights, simulate_batch(jobs), strict=True):  # one lockstep batch
+        rep, _ = replays[f]
         tot = _sim_phases(res.log, float(speed_by_flight[f]), phase_params)
         # the simulated log's own ground tail (motors off, avionics only) is not counted:
         # the real ground and idle times are charged at the calibrated powers instead
