@@ -55,6 +55,7 @@ __all__ = [
     "ControllerGains",
     "Mixer",
     "PositionController",
+    "cascade_one",
 ]
 
 
@@ -256,125 +257,137 @@ _NCONST = 21
 
 
 @numba.njit(cache=True)
-def _cascade(c, integ, sat, rows, nrot, tmax, p, v, rmat, w, ref, yaw_ref, integrate, run, out):
-    """The whole cascade for K vehicles (row k of every array = vehicle k; module docstring).
+def cascade_one(c, integ, rows, nrot, tmax, p, v, rmat, w, ref, yaw_ref, integrate, out):
+    """The whole cascade for one vehicle (module docstring); returns the thrust saturation.
 
-    ``c`` (K, 21) constants, ``integ`` (K, 3) velocity integrals (updated), ``sat`` (K,) set to
-    the thrust-vector saturation, ``rows`` (K, nmax, 4) mixer pseudo-inverses of which the first
-    ``nrot[k]`` rows are used, ``out`` (K, nmax) the rotor thrusts; rows with ``run[k]`` False
-    are left as they are. Each vehicle's arithmetic is its own: the result of a row never
-    depends on the other rows.
+    ``c`` (21,) constants, ``integ`` (3,) velocity integrals (updated in place), ``rows``
+    (nmax, 4) mixer pseudo-inverse of which the first ``nrot`` rows are used, ``p``, ``v``
+    position and velocity (first 3 entries), ``rmat`` (9,) body-to-world rotation row-major,
+    ``w`` (3,) body rates, ``ref`` (9,) set-point, ``out`` the rotor thrusts (first ``nrot``).
+    Compiled; the lockstep runner's kernel calls it for each vehicle.
+    """
+    kp_xy = c[0]
+    kp_z = c[1]
+    kv_xy = c[2]
+    kv_z = c[3]
+    ki_xy = c[4]
+    ki_z = c[5]
+    k_att = c[6]
+    k_att_yaw = c[7]
+    k_rate = c[8]
+    k_rate_yaw = c[9]
+    m = c[10]
+    jx = c[11]
+    jy = c[12]
+    jz = c[13]
+    vmax = c[14]
+    f_min = c[15]
+    f_max = c[16]
+    tan_tilt = c[17]
+    dt = c[18]
+    ixy_lim = c[19]
+    iz_lim = c[20]
+    px, py, pz = p[0], p[1], p[2]
+    # --- position P -> velocity command
+    cx = kp_xy * (ref[0] - px)
+    cy = kp_xy * (ref[1] - py)
+    cz = kp_z * (ref[2] - pz)
+    ch = cx * cx + cy * cy
+    if ch > vmax * vmax:
+        s = vmax / math.sqrt(ch)
+        cx *= s
+        cy *= s
+    if cz > vmax:
+        cz = vmax
+    elif cz < -vmax:
+        cz = -vmax
+    ex = ref[3] + cx - v[0]
+    ey = ref[4] + cy - v[1]
+    ez = ref[5] + cz - v[2]
+    # --- velocity PI + feed-forward -> acceleration -> thrust vector
+    fx = m * (ref[6] + kv_xy * ex + ki_xy * integ[0])
+    fy = m * (ref[7] + kv_xy * ey + ki_xy * integ[1])
+    fz = m * (ref[8] + kv_z * ez + ki_z * integ[2] + GRAVITY_MS2)
+    st = False
+    if fz < f_min:
+        fz = f_min
+        st = True
+    elif fz > f_max:
+        fz = f_max
+        st = True
+    fh2 = fx * fx + fy * fy
+    fh_max = fz * tan_tilt
+    room2 = f_max * f_max - fz * fz
+    if room2 < fh_max * fh_max:
+        fh_max = math.sqrt(room2) if room2 > 0.0 else 0.0
+    if fh2 > fh_max * fh_max:
+        s = fh_max / math.sqrt(fh2)
+        fx *= s
+        fy *= s
+        st = True
+    if integrate and not st:
+        ix = integ[0] + ex * dt
+        iy = integ[1] + ey * dt
+        iz = integ[2] + ez * dt
+        integ[0] = ixy_lim if ix > ixy_lim else (-ixy_lim if ix < -ixy_lim else ix)
+        integ[1] = ixy_lim if iy > ixy_lim else (-ixy_lim if iy < -ixy_lim else iy)
+        integ[2] = iz_lim if iz > iz_lim else (-iz_lim if iz < -iz_lim else iz)
+    # --- desired attitude: b3 along f, heading from yaw_ref
+    fn = math.sqrt(fx * fx + fy * fy + fz * fz)
+    b3x = fx / fn
+    b3y = fy / fn
+    b3z = fz / fn
+    yr = yaw_ref
+    if yr == 0.0:
+        hx, hy = 1.0, 0.0
+    else:
+        hx = math.cos(yr)
+        hy = math.sin(yr)
+    # b2 = normalize(b3 x h), h = (hx, hy, 0)
+    b2x = -b3z * hy
+    b2y = b3z * hx
+    b2z = b3x * hy - b3y * hx
+    n2 = 1.0 / math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z)
+    b2x *= n2
+    b2y *= n2
+    b2z *= n2
+    # b1 = b2 x b3
+    b1x = b2y * b3z - b2z * b3y
+    b1y = b2z * b3x - b2x * b3z
+    b1z = b2x * b3y - b2y * b3x
+    r00, r01, r02 = rmat[0], rmat[1], rmat[2]
+    r10, r11, r12 = rmat[3], rmat[4], rmat[5]
+    r20, r21, r22 = rmat[6], rmat[7], rmat[8]
+    # M = Rd^T R, M_ij = b_i . r_j (r_j = column j of R); e_R = 1/2 vee(M - M^T)
+    erx = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
+    ery = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
+    erz = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
+    # --- attitude P -> body rate command; rate P + gyroscopic term -> torque
+    wx, wy, wz = w[0], w[1], w[2]
+    tx = jx * k_rate * (-k_att * erx - wx) + (jz - jy) * wy * wz
+    ty = jy * k_rate * (-k_att * ery - wy) + (jx - jz) * wz * wx
+    tz = jz * k_rate_yaw * (-k_att_yaw * erz - wz) + (jy - jx) * wx * wy
+    # --- collective: projection of f on the current body z axis
+    coll = fx * r02 + fy * r12 + fz * r22
+    if coll < 0.0:
+        coll = 0.0
+    _mix(rows, nrot, tmax, coll, tx, ty, tz, out)
+    return st
+
+
+@numba.njit(cache=True)
+def _cascade(c, integ, sat, rows, nrot, tmax, p, v, rmat, w, ref, yaw_ref, integrate, run, out):
+    """:func:`cascade_one` for the rows ``run`` of K vehicles (row k of every array = vehicle k).
+
+    ``sat`` (K,) receives each updated vehicle's thrust saturation; the other rows are left
+    as they are. Each vehicle's arithmetic is its own.
     """
     for k in range(c.shape[0]):
-        if not run[k]:
-            continue
-        kp_xy = c[k, 0]
-        kp_z = c[k, 1]
-        kv_xy = c[k, 2]
-        kv_z = c[k, 3]
-        ki_xy = c[k, 4]
-        ki_z = c[k, 5]
-        k_att = c[k, 6]
-        k_att_yaw = c[k, 7]
-        k_rate = c[k, 8]
-        k_rate_yaw = c[k, 9]
-        m = c[k, 10]
-        jx = c[k, 11]
-        jy = c[k, 12]
-        jz = c[k, 13]
-        vmax = c[k, 14]
-        f_min = c[k, 15]
-        f_max = c[k, 16]
-        tan_tilt = c[k, 17]
-        dt = c[k, 18]
-        ixy_lim = c[k, 19]
-        iz_lim = c[k, 20]
-        px, py, pz = p[k, 0], p[k, 1], p[k, 2]
-        # --- position P -> velocity command
-        cx = kp_xy * (ref[k, 0] - px)
-        cy = kp_xy * (ref[k, 1] - py)
-        cz = kp_z * (ref[k, 2] - pz)
-        ch = cx * cx + cy * cy
-        if ch > vmax * vmax:
-            s = vmax / math.sqrt(ch)
-            cx *= s
-            cy *= s
-        if cz > vmax:
-            cz = vmax
-        elif cz < -vmax:
-            cz = -vmax
-        ex = ref[k, 3] + cx - v[k, 0]
-        ey = ref[k, 4] + cy - v[k, 1]
-        ez = ref[k, 5] + cz - v[k, 2]
-        # --- velocity PI + feed-forward -> acceleration -> thrust vector
-        fx = m * (ref[k, 6] + kv_xy * ex + ki_xy * integ[k, 0])
-        fy = m * (ref[k, 7] + kv_xy * ey + ki_xy * integ[k, 1])
-        fz = m * (ref[k, 8] + kv_z * ez + ki_z * integ[k, 2] + GRAVITY_MS2)
-        st = False
-        if fz < f_min:
-            fz = f_min
-            st = True
-        elif fz > f_max:
-            fz = f_max
-            st = True
-        fh2 = fx * fx + fy * fy
-        fh_max = fz * tan_tilt
-        room2 = f_max * f_max - fz * fz
-        if room2 < fh_max * fh_max:
-            fh_max = math.sqrt(room2) if room2 > 0.0 else 0.0
-        if fh2 > fh_max * fh_max:
-            s = fh_max / math.sqrt(fh2)
-            fx *= s
-            fy *= s
-            st = True
-        sat[k] = st
-        if integrate[k] and not st:
-            ix = integ[k, 0] + ex * dt
-            iy = integ[k, 1] + ey * dt
-            iz = integ[k, 2] + ez * dt
-            integ[k, 0] = ixy_lim if ix > ixy_lim else (-ixy_lim if ix < -ixy_lim else ix)
-            integ[k, 1] = ixy_lim if iy > ixy_lim else (-ixy_lim if iy < -ixy_lim else iy)
-            integ[k, 2] = iz_lim if iz > iz_lim else (-iz_lim if iz < -iz_lim else iz)
-        # --- desired attitude: b3 along f, heading from yaw_ref
-        fn = math.sqrt(fx * fx + fy * fy + fz * fz)
-        b3x = fx / fn
-        b3y = fy / fn
-        b3z = fz / fn
-        yr = yaw_ref[k]
-        if yr == 0.0:
-            hx, hy = 1.0, 0.0
-        else:
-            hx = math.cos(yr)
-            hy = math.sin(yr)
-        # b2 = normalize(b3 x h), h = (hx, hy, 0)
-        b2x = -b3z * hy
-        b2y = b3z * hx
-        b2z = b3x * hy - b3y * hx
-        n2 = 1.0 / math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z)
-        b2x *= n2
-        b2y *= n2
-        b2z *= n2
-        # b1 = b2 x b3
-        b1x = b2y * b3z - b2z * b3y
-        b1y = b2z * b3x - b2x * b3z
-        b1z = b2x * b3y - b2y * b3x
-        r00, r01, r02 = rmat[k, 0], rmat[k, 1], rmat[k, 2]
-        r10, r11, r12 = rmat[k, 3], rmat[k, 4], rmat[k, 5]
-        r20, r21, r22 = rmat[k, 6], rmat[k, 7], rmat[k, 8]
-        # M = Rd^T R, M_ij = b_i . r_j (r_j = column j of R); e_R = 1/2 vee(M - M^T)
-        erx = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
-        ery = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
-        erz = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
-        # --- attitude P -> body rate command; rate P + gyroscopic term -> torque
-        wx, wy, wz = w[k, 0], w[k, 1], w[k, 2]
-        tx = jx * k_rate * (-k_att * erx - wx) + (jz - jy) * wy * wz
-        ty = jy * k_rate * (-k_att * ery - wy) + (jx - jz) * wz * wx
-        tz = jz * k_rate_yaw * (-k_att_yaw * erz - wz) + (jy - jx) * wx * wy
-        # --- collective: projection of f on the current body z axis
-        coll = fx * r02 + fy * r12 + fz * r22
-        if coll < 0.0:
-            coll = 0.0
-        _mix(rows[k], nrot[k], tmax[k], coll, tx, ty, tz, out[k])
+        if run[k]:
+            sat[k] = cascade_one(
+                c[k], integ[k], rows[k], nrot[k], tmax[k], p[k], v[k], rmat[k], w[k], ref[k],
+                yaw_ref[k], integrate[k], out[k],
+            )  # fmt: skip
 
 
 class PositionController:

@@ -62,10 +62,17 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
+import numba
 import numpy as np
 import pandas as pd
 
-from sim.flight.control import ControllerBatch, ControllerGains, Mixer, PositionController
+from sim.flight.control import (
+    ControllerBatch,
+    ControllerGains,
+    Mixer,
+    PositionController,
+    cascade_one,
+)
 from sim.flight.mission import IDLE_AFTER, IDLE_BEFORE, LAND, PHASES, TAKEOFF, Mission
 from sim.flight.result import _NCOL, LOG_COLUMNS, Result, SimConfig
 from sim.flight.status import ExitStatus
@@ -171,6 +178,159 @@ def batch_key(spec: PlatformSpec, cfg: SimConfig) -> tuple:
     return (cfg.physics_dt_s, cfg.control_dt_s, cfg.log_dt_s, cfg.power_dt_s, power_chain_key(spec))
 
 
+# Exit codes of the kernel: 0 = still flying, else 1 + index in _STATUSES.
+_STATUSES: tuple[ExitStatus, ...] = tuple(ExitStatus)
+_C = {st: 1 + n for n, st in enumerate(_STATUSES)}
+C_OK, C_DIV, C_BAT = _C[ExitStatus.OK], _C[ExitStatus.DIVERGED], _C[ExitStatus.BATTERY_DEPLETED]
+C_TILT, C_ALT = _C[ExitStatus.TILT_LIMIT], _C[ExitStatus.ALTITUDE_LIMIT]
+C_TRK, C_WP = _C[ExitStatus.TRACKING_ERROR], _C[ExitStatus.WAYPOINT_MISSED]
+C_GND, C_NOTD = _C[ExitStatus.GROUND_CONTACT], _C[ExitStatus.NO_TOUCHDOWN]
+C_TIME = _C[ExitStatus.TIME_LIMIT]
+
+# Columns of the per-vehicle parameter array P and of the state array S.
+(P_Z0, P_TRACK2, P_WPTOL2, P_COSTILT, P_ZMAX, P_TLIMIT, P_THARD, P_TTRACK, P_LANDTOL,
+ P_LANDNEED, P_IDLEAFTER, P_GRACE) = range(12)  # fmt: skip
+(S_MAXERR2, S_LANDTIMER, S_TOUCHT, S_ARMEDT, S_TOUCHX, S_TOUCHY, S_TENDIDLE, S_CTRLON,
+ S_KCP, S_ECTRL, S_PPREV) = range(11)  # fmt: skip
+# Columns of the held power-chain output W.
+W_VOLT, W_AMP, W_PEL, W_SHAFT, W_SOC, W_DEP = range(6)
+
+
+@numba.njit(cache=True)
+def _air(q, qv, rm, wind, status, rel, airspeed, vb):
+    """NaN/inf check (-> ``status``), air-relative velocity (world and body), airspeed."""
+    for k in range(q.shape[0]):
+        chk = q[k, 2] + qv[k, 0] + qv[k, 1] + qv[k, 2] + rm[k, 8] + qv[k, 3] + qv[k, 4] + qv[k, 5]
+        if chk * 0.0 != 0.0:  # NaN or inf
+            status[k] = C_DIV
+        rx = qv[k, 0] - wind[k, 0]
+        ry = qv[k, 1] - wind[k, 1]
+        rz = qv[k, 2] - wind[k, 2]
+        rel[k, 0], rel[k, 1], rel[k, 2] = rx, ry, rz
+        airspeed[k] = math.sqrt(rx * rx + ry * ry + rz * rz)
+        r = rm[k]
+        vb[k, 0] = r[0] * rx + r[3] * ry + r[6] * rz
+        vb[k, 1] = r[1] * rx + r[4] * ry + r[7] * rz
+        vb[k, 2] = r[2] * rx + r[5] * ry + r[8] * rz
+
+
+@numba.njit(cache=True)
+def _control(t, cdt, log_now, q, qv, rm, act, ncon, ref, ph_sched, w, rho, wind, airspeed, P, S,
+             cps, ncp, cc, integ, rows, nrot, tmax, yaw0, drag, hx, hy, status, ph_out, ctrl,
+             xfrc, log_row, log_ph):  # fmt: skip
+    """Everything of a control step after the power chain, for each vehicle still flying:
+    log row, termination and divergence checks (in this order), landing detection, the
+    controller (:func:`sim.flight.control.cascade_one`) and the external forces."""
+    for k in range(q.shape[0]):
+        if status[k] != 0:
+            continue
+        x, y, z = q[k, 0], q[k, 1], q[k, 2]
+        vz = qv[k, 2]
+        r = rm[k]
+        z0 = P[k, P_Z0]
+        h = z - z0
+        touched = S[k, S_TOUCHT] == S[k, S_TOUCHT]
+        ph = IDLE_AFTER if touched else ph_sched[k]
+        ph_out[k] = ph
+        if log_now:
+            row = log_row[k]
+            row[0] = t
+            row[1], row[2], row[3] = x, y, h
+            row[4], row[5], row[6] = qv[k, 0], qv[k, 1], vz
+            row[7] = math.atan2(r[7], r[8])
+            row[8] = math.asin(max(-1.0, min(1.0, -r[6])))
+            row[9] = math.atan2(r[3], r[0])
+            row[10] = airspeed[k]
+            row[11], row[12], row[13], row[14] = w[k, W_VOLT], w[k, W_AMP], w[k, W_PEL], w[k, W_SOC]
+            row[15], row[16], row[17] = ref[k, 0], ref[k, 1], ref[k, 2] - z0
+            s = 0.0
+            for j in range(act.shape[1]):
+                s += act[k, j]
+            row[18] = s
+            row[19] = w[k, W_SHAFT]
+            row[20] = rho[k]
+            row[21], row[22], row[23] = wind[k, 0], wind[k, 1], wind[k, 2]
+            log_ph[k] = ph
+        # ---- termination and divergence checks
+        if w[k, W_DEP] != 0.0:
+            status[k] = C_BAT
+            continue
+        if t >= S[k, S_TENDIDLE]:
+            status[k] = C_OK
+            continue
+        if r[8] < P[k, P_COSTILT]:
+            status[k] = C_TILT
+            continue
+        if z > P[k, P_ZMAX]:
+            status[k] = C_ALT
+            continue
+        if ph == IDLE_BEFORE or ph == IDLE_AFTER:
+            if S[k, S_CTRLON] != 0.0:
+                ctrl[k, :] = 0.0
+                S[k, S_CTRLON] = 0.0
+        else:
+            if S[k, S_ARMEDT] != S[k, S_ARMEDT]:
+                S[k, S_ARMEDT] = t
+            if t < P[k, P_TTRACK]:
+                ex = x - ref[k, 0]
+                ey = y - ref[k, 1]
+                ez = z - ref[k, 2]
+                e2 = ex * ex + ey * ey + ez * ez
+                if e2 > S[k, S_MAXERR2]:
+                    S[k, S_MAXERR2] = e2
+                    if e2 > P[k, P_TRACK2]:
+                        status[k] = C_TRK
+                        continue
+            missed = False
+            while True:
+                kc = int(S[k, S_KCP])
+                if kc >= ncp[k] or t < cps[k, kc, 0]:
+                    break
+                d2 = (x - cps[k, kc, 1]) ** 2 + (y - cps[k, kc, 2]) ** 2 + (z - cps[k, kc, 3]) ** 2
+                if d2 <= P[k, P_WPTOL2]:
+                    S[k, S_KCP] = kc + 1
+                elif t > cps[k, kc, 0] + P[k, P_GRACE]:
+                    missed = True
+                    break
+                else:
+                    break
+            if missed:
+                status[k] = C_WP
+                continue
+            on_ground = ncon[k] > 0
+            if on_ground and ph != TAKEOFF and ph != LAND:
+                status[k] = C_GND
+                continue
+            tol = P[k, P_LANDTOL]
+            if ph == LAND and on_ground and -tol < vz < tol:
+                S[k, S_LANDTIMER] += cdt
+                if S[k, S_LANDTIMER] >= P[k, P_LANDNEED]:
+                    S[k, S_TOUCHT] = t
+                    S[k, S_TOUCHX] = x
+                    S[k, S_TOUCHY] = y
+                    S[k, S_TENDIDLE] = t + P[k, P_IDLEAFTER]
+                    ctrl[k, :] = 0.0
+                    S[k, S_CTRLON] = 0.0
+            else:
+                S[k, S_LANDTIMER] = 0.0
+            if S[k, S_TOUCHT] != S[k, S_TOUCHT]:
+                cascade_one(cc[k], integ[k], rows[k], nrot[k], tmax[k], q[k], qv[k], r,
+                            qv[k, 3:6], ref[k], yaw0, not on_ground, ctrl[k])  # fmt: skip
+                S[k, S_CTRLON] = 1.0
+                if ph == LAND and t > P[k, P_TLIMIT]:
+                    status[k] = C_NOTD
+                    continue
+        if t > P[k, P_THARD]:
+            status[k] = C_TIME
+            continue
+        # ---- external aerodynamic forces (world frame, at the CoM): parasite drag + the
+        # rotors' in-plane force (body frame -> world: R h, h = (hx, hy, 0))
+        hxk, hyk, hz = hx[k], hy[k], 0.0
+        xfrc[k, 0] = drag[k, 0] + r[0] * hxk + r[1] * hyk + r[2] * hz
+        xfrc[k, 1] = drag[k, 1] + r[3] * hxk + r[4] * hyk + r[5] * hz
+        xfrc[k, 2] = drag[k, 2] + r[6] * hxk + r[7] * hyk + r[8] * hz
+
+
 class _Batch:
     """The per-vehicle arrays of the flights still flying (row k = vehicle k)."""
 
@@ -179,40 +339,34 @@ class _Batch:
         self.ids = np.arange(k)
         self.flights = list(flights)
         n = flights[0].spec.n_rotors
-        cfgs = [f.cfg for f in flights]
-
-        def col(values: Any) -> np.ndarray:
-            return np.array(list(values), dtype=float)
-
-        self.z0 = col(f.vm.ground_clearance_m for f in flights)
-        self.track2 = col(c.max_tracking_error_m**2 for c in cfgs)
-        self.wp_tol2 = col(c.waypoint_tolerance_m**2 for c in cfgs)
-        self.drag_area = col(f.spec.drag_coefficient * f.spec.frontal_area_m2 for f in flights)
-        self.cos_tilt_lim = col(f.cos_tilt_lim for f in flights)
-        self.z_max = col(f.z_max for f in flights)
-        self.t_limit = col(f.t_limit for f in flights)
-        self.t_hard = col(f.t_hard for f in flights)
-        self.t_track_end = col(f.traj.end_time for f in flights)
-        self.land_tol = col(c.land_detect_speed_ms for c in cfgs)
-        self.land_need = col(c.land_detect_s - 1e-9 for c in cfgs)
-        self.idle_after = col(f.mission.idle_after_s for f in flights)
-        # dynamic state
-        self.max_err2 = np.zeros(k)
-        self.land_timer = np.zeros(k)
-        self.touchdown_t = np.full(k, math.nan)
-        self.armed_t = np.full(k, math.nan)
-        self.touch_xy = np.full((k, 2), math.nan)
-        self.t_end_idle = np.full(k, math.inf)
-        self.ctrl_on = np.zeros(k, dtype=bool)
-        self.e_ctrl = np.zeros(k)
-        self.p_prev = np.full(k, math.nan)
-        self.airspeed = np.zeros(k)
-        self.rho = col(f.environment.density(0.0) for f in flights)
+        P = np.empty((k, 12))
+        for j, f in enumerate(flights):
+            c = f.cfg
+            P[j] = (
+                f.vm.ground_clearance_m, c.max_tracking_error_m**2, c.waypoint_tolerance_m**2,
+                f.cos_tilt_lim, f.z_max, f.t_limit, f.t_hard, f.traj.end_time,
+                c.land_detect_speed_ms, c.land_detect_s - 1e-9, f.mission.idle_after_s,
+                c.waypoint_grace_s,
+            )  # fmt: skip
+        self.P = P
+        S = np.zeros((k, 11))
+        S[:, [S_TOUCHT, S_ARMEDT, S_TOUCHX, S_TOUCHY, S_PPREV]] = math.nan
+        S[:, S_TENDIDLE] = math.inf
+        self.S = S
+        ncp = max(len(f.traj.checkpoints) for f in flights)
+        self.cps = np.zeros((k, max(ncp, 1), 4))
+        self.ncp = np.zeros(k, dtype=np.int64)
+        for j, f in enumerate(flights):
+            for c, (tc, pc, _) in enumerate(f.traj.checkpoints):
+                self.cps[j, c] = (tc, pc[0], pc[1], pc[2])
+            self.ncp[j] = len(f.traj.checkpoints)
+        self.drag_area = np.array([f.spec.drag_coefficient * f.spec.frontal_area_m2
+                                   for f in flights])  # fmt: skip
+        self.rho = np.array([f.environment.density(0.0) for f in flights])
         self.wind = np.array([f.wind.velocity(0.0, 0.0, 0.0) for f in flights], dtype=float)
-        self.power = np.zeros((k, 6))  # volt, amp, p_el, p_shaft, soc, depleted (held)
-        self.k_cp = np.zeros(k, dtype=np.int64)
-        self.next_cp_t = col(f.traj.checkpoints[0][0] if f.traj.checkpoints else math.inf
-                             for f in flights)  # fmt: skip
+        self.airspeed = np.zeros(k)
+        self.W = np.zeros((k, 6))  # the power chain's output, held between its steps
+        self.hxy = np.zeros((k, 2))
         self.wall = np.zeros(k)
         # MuJoCo state copies and commands
         self.q = np.empty((k, 7))
@@ -223,14 +377,14 @@ class _Batch:
         self.ctrl = np.zeros((k, n))
         self.xfrc = np.zeros((k, 3))
         self.ref = np.empty((REF_BLOCK, k, 9))
-        self.ph = np.empty((REF_BLOCK, k), dtype=np.int8)
+        self.ph = np.empty((REF_BLOCK, k), dtype=np.int64)
         self.log = np.empty((LOG_BLOCK, k, _NCOL))
-        self.log_ph = np.empty((LOG_BLOCK, k), dtype=np.int8)
+        self.log_ph = np.empty((LOG_BLOCK, k), dtype=np.int64)
         self.ctl = ControllerBatch([f.ctl for f in flights])
         self.pc = PowerChain.batch(
             [f.spec for f in flights],
             [f.environment for f in flights],
-            [c.initial_soc for c in cfgs],
+            [f.cfg.initial_soc for f in flights],
         )
         self.turbulent = [j for j, f in enumerate(flights) if f.environment.turbulence_sigma_ms > 0]
         self._views()
@@ -238,52 +392,54 @@ class _Batch:
             self._read(j)
 
     def _views(self) -> None:
+        """Per vehicle: its model and data, MuJoCo's arrays and the batch arrays' rows."""
         self.io = [
             (
                 f.vm.model,
                 f.data,
+                f.nsub,
+                f.data.ctrl,
+                f.data.xfrc_applied[f.vm.body_id][:3],
                 f.data.qpos,
                 f.data.qvel,
                 f.data.act,
                 f.data.xmat[f.vm.body_id],
-                f.data.ctrl,
-                f.data.xfrc_applied[f.vm.body_id],
-                f.nsub,
+                self.ctrl[j],
+                self.xfrc[j],
+                self.q[j],
+                self.qv[j],
+                self.act[j],
+                self.rm[j],
             )
-            for f in self.flights
+            for j, f in enumerate(self.flights)
         ]
 
     def _read(self, j: int) -> None:
-        _, d, qpos, qvel, act, xmat, _, _, _ = self.io[j]
-        self.q[j] = qpos
-        self.qv[j] = qvel
-        self.act[j] = act
-        self.rm[j] = xmat
+        _, d, _, _, _, qpos, qvel, act, xmat, _, _, q, qv, a, rm = self.io[j]
+        q[:] = qpos
+        qv[:] = qvel
+        a[:] = act
+        rm[:] = xmat
         self.ncon[j] = d.ncon
 
     def step_physics(self) -> None:
         """Commands -> MuJoCo, ``nsub`` physics steps per vehicle, state -> arrays."""
         step = mujoco.mj_step
-        q, qv, act, rm, ncon, ctrl, xfrc = (
-            self.q, self.qv, self.act, self.rm, self.ncon, self.ctrl, self.xfrc
-        )  # fmt: skip
-        for j, (model, d, qpos, qvel, a, xmat, c, xf, nsub) in enumerate(self.io):
-            c[:] = ctrl[j]
-            xf[:3] = xfrc[j]
+        ncon = self.ncon
+        for j, (model, d, nsub, c, xf, qpos, qvel, act, xmat, cj, xj, q, qv, a, rm) in enumerate(
+            self.io
+        ):
+            c[:] = cj
+            xf[:] = xj
             step(model, d, nsub)
-            q[j] = qpos
-            qv[j] = qvel
-            act[j] = a
-            rm[j] = xmat
+            q[:] = qpos
+            qv[:] = qvel
+            a[:] = act
+            rm[:] = xmat
             ncon[j] = d.ncon
 
-    _ROWS = (
-        "ids", "z0", "track2", "wp_tol2", "drag_area", "cos_tilt_lim", "z_max", "t_limit",
-        "t_hard", "t_track_end", "land_tol", "land_need", "idle_after", "max_err2",
-        "land_timer", "touchdown_t", "armed_t", "touch_xy", "t_end_idle", "ctrl_on", "e_ctrl",
-        "p_prev", "airspeed", "rho", "wind", "power", "k_cp", "next_cp_t", "wall", "q", "qv",
-        "act", "rm", "ncon", "ctrl", "xfrc",
-    )  # fmt: skip
+    _ROWS = ("ids", "P", "S", "cps", "ncp", "drag_area", "rho", "wind", "airspeed", "W", "hxy",
+             "wall", "q", "qv", "act", "rm", "ncon", "ctrl", "xfrc")  # fmt: skip
 
     def select(self, keep: np.ndarray) -> None:
         """Keep the vehicles ``keep`` (boolean mask) in every array."""
@@ -300,30 +456,41 @@ class _Batch:
         self._views()
 
 
-def _status_reason(b: _Batch, j: int, status: ExitStatus, t: float) -> str:
-    """The words (``Result.reason``) of vehicle ``j``'s end at time ``t`` (checks without
-    their own message; tracking, waypoint and ground-contact messages are made on the spot)."""
+def _reason(b: _Batch, j: int, st: ExitStatus, t: float, ph: int) -> str:
+    """The words (``Result.reason``) of vehicle ``j``'s end with status ``st`` at time ``t``."""
     f = b.flights[j]
     cfg = f.cfg
-    z = float(b.q[j, 2])
-    h = z - float(b.z0[j])
-    if status is ExitStatus.DIVERGED:
+    x, y, z = (float(c) for c in b.q[j, 0:3])
+    h = z - float(b.P[j, P_Z0])
+    if st is ExitStatus.DIVERGED:
         return f"state diverged (NaN/inf) at t={t:.2f} s"
-    if status is ExitStatus.BATTERY_DEPLETED:
-        return f"battery depleted at t={t:.1f} s (soc={float(b.power[j, 4]):.3f})"
-    if status is ExitStatus.TILT_LIMIT:
-        r8 = float(b.rm[j, 8])
-        tilt = math.degrees(math.acos(max(-1.0, min(1.0, r8))))
+    if st is ExitStatus.BATTERY_DEPLETED:
+        return f"battery depleted at t={t:.1f} s (soc={float(b.W[j, W_SOC]):.3f})"
+    if st is ExitStatus.TILT_LIMIT:
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(b.rm[j, 8])))))
         return f"tilt {tilt:.0f} deg beyond the divergence limit at t={t:.2f} s"
-    if status is ExitStatus.ALTITUDE_LIMIT:
+    if st is ExitStatus.ALTITUDE_LIMIT:
         return f"height {h:.1f} m above the altitude limit at t={t:.2f} s"
-    if status is ExitStatus.NO_TOUCHDOWN:
+    if st is ExitStatus.TRACKING_ERROR:
+        e = math.sqrt(float(b.S[j, S_MAXERR2]))
+        return f"tracking error {e:.1f} m exceeds {cfg.max_tracking_error_m:g} m at t={t:.2f} s"
+    if st is ExitStatus.WAYPOINT_MISSED:
+        kc = int(b.S[j, S_KCP])
+        tc, cp, label = f.traj.checkpoints[kc]
+        d2 = (x - cp[0]) ** 2 + (y - cp[1]) ** 2 + (z - cp[2]) ** 2
+        return (
+            f"did not reach {label} within {cfg.waypoint_grace_s:g} s of its scheduled "
+            f"time {tc:.1f} s (distance {math.sqrt(d2):.1f} m)"
+        )
+    if st is ExitStatus.GROUND_CONTACT:
+        return f"ground contact during {PHASES[ph]} at t={t:.2f} s (crash)"
+    if st is ExitStatus.NO_TOUCHDOWN:
         return (
             f"no touchdown within {cfg.landing_timeout_s:g} s after the landing "
             f"set-point reached the ground (height {h:.2f} m)"
         )
-    if status is ExitStatus.TIME_LIMIT:
-        return f"simulated-time limit {float(b.t_hard[j]):.0f} s reached"
+    if st is ExitStatus.TIME_LIMIT:
+        return f"simulated-time limit {float(b.P[j, P_THARD]):.0f} s reached"
     return "ok"
 
 
@@ -344,7 +511,7 @@ def fly(flights: list[Flight]) -> list[Result]:
     i = 0
     wall_prev = time.perf_counter()
     with np.errstate(all="ignore"):  # a diverged vehicle's NaNs are discarded with it
-        while len(b.ids):
+        while True:
             t = i * cdt
             k = len(b.ids)
             blk = i % REF_BLOCK
@@ -352,153 +519,55 @@ def fly(flights: list[Flight]) -> list[Result]:
                 ts = np.arange(i, i + REF_BLOCK) * cdt
                 for j, f in enumerate(b.flights):
                     b.ref[:, j], b.ph[:, j] = f.traj.sample_array(ts)
-            q, qv, rm = b.q, b.qv, b.rm
-            x, y, z = q[:, 0], q[:, 1], q[:, 2]
-            vx, vy, vz = qv[:, 0], qv[:, 1], qv[:, 2]
-            h = z - b.z0
-            status = np.zeros(k, dtype=np.int64)  # 0: flying; else index into _CODES
-            fin = ~np.isfinite(z + vx + vy + vz + rm[:, 8] + qv[:, 3] + qv[:, 4] + qv[:, 5])
-            status[fin] = _CODE[ExitStatus.DIVERGED]
             for j in b.turbulent:
-                b.wind[j] = b.flights[j].wind.velocity(t, float(h[j]), float(b.airspeed[j]))
-            w = b.wind
-            rx = vx - w[:, 0]
-            ry = vy - w[:, 1]
-            rz = vz - w[:, 2]
-            b.airspeed = np.sqrt(rx * rx + ry * ry + rz * rz)
+                h = float(b.q[j, 2] - b.P[j, P_Z0])
+                b.wind[j] = b.flights[j].wind.velocity(t, h, float(b.airspeed[j]))
+            status = np.zeros(k, dtype=np.int64)
+            rel = np.empty((k, 3))
             vb = np.empty((k, 3))
-            vb[:, 0] = rm[:, 0] * rx + rm[:, 3] * ry + rm[:, 6] * rz
-            vb[:, 1] = rm[:, 1] * rx + rm[:, 4] * ry + rm[:, 7] * rz
-            vb[:, 2] = rm[:, 2] * rx + rm[:, 5] * ry + rm[:, 8] * rz
+            _air(b.q, b.qv, b.rm, b.wind, status, rel, b.airspeed, vb)
             log_now = i % log_every == 0
             if log_now:  # density at the log rate: it changes by ~1e-4 per metre of height
+                h = b.q[:, 2] - b.P[:, P_Z0]
                 hp = np.where(h > 0.0, h, 0.0).tolist()
-                b.rho = np.array(
-                    [f.environment.density(hj) for f, hj in zip(b.flights, hp, strict=True)]
-                )
+                envs = [f.environment for f in b.flights]
+                b.rho = np.array([e.density(hj) for e, hj in zip(envs, hp, strict=True)])
             if i % power_every == 0:
                 ps = b.pc.step_batch(b.act, vb, b.rho, pdt)
                 p_el = ps.electrical_power_w
                 if i > 0:
-                    b.e_ctrl = b.e_ctrl + 0.5 * (p_el + b.p_prev) * pdt
-                b.p_prev = p_el
-                pw = b.power
-                pw[:, 0], pw[:, 1], pw[:, 2] = ps.voltage_v, ps.current_a, p_el
-                pw[:, 3], pw[:, 4], pw[:, 5] = ps.shaft_power_w, ps.soc, ps.depleted
-            ref = np.ascontiguousarray(b.ref[blk])
-            ph = np.where(b.touchdown_t == b.touchdown_t, IDLE_AFTER, b.ph[blk]).astype(np.int8)
-
-            if log_now:
-                if jl == LOG_BLOCK:
-                    _flush(b, jl, np.zeros(k, dtype=bool))
-                    jl = 0
-                row = b.log[jl]
-                pw = b.power
-                r = rm
-                row[:, 0] = t
-                row[:, 1], row[:, 2], row[:, 3] = x, y, h
-                row[:, 4], row[:, 5], row[:, 6] = vx, vy, vz
-                row[:, 7] = np.arctan2(r[:, 7], r[:, 8])
-                row[:, 8] = np.arcsin(np.clip(-r[:, 6], -1.0, 1.0))
-                row[:, 9] = np.arctan2(r[:, 3], r[:, 0])
-                row[:, 10] = b.airspeed
-                row[:, 11:15] = pw[:, [0, 1, 2, 4]]
-                row[:, 15], row[:, 16] = ref[:, 0], ref[:, 1]
-                row[:, 17] = ref[:, 2] - b.z0
-                a = b.act
-                s = a[:, 0].copy()
-                for c in range(1, a.shape[1]):
-                    s += a[:, c]
-                row[:, 18] = s
-                row[:, 19] = pw[:, 3]
-                row[:, 20] = b.rho
-                row[:, 21:24] = w
-                b.log_ph[jl] = ph
-                jl += 1
-            logged = fin.copy() if log_now else None  # rows of vehicles that diverged now
-
-            # ---- termination and divergence checks (in the serial runner's order)
-            live = ~fin
-            _end(status, fin, live & (b.power[:, 5] != 0.0), ExitStatus.BATTERY_DEPLETED)
-            done = live & ~fin & (t >= b.t_end_idle)
-            _end(status, fin, done, ExitStatus.OK)
-            _end(status, fin, ~fin & (rm[:, 8] < b.cos_tilt_lim), ExitStatus.TILT_LIMIT)
-            _end(status, fin, ~fin & (z > b.z_max), ExitStatus.ALTITUDE_LIMIT)
-            idle = (ph == IDLE_BEFORE) | (ph == IDLE_AFTER)
-            off = ~fin & idle & b.ctrl_on
-            if off.any():
-                b.ctrl[off] = 0.0
-                b.ctrl_on[off] = False
-            fly_ = ~fin & ~idle
-            b.armed_t = np.where(fly_ & (b.armed_t != b.armed_t), t, b.armed_t)
-            trk = fly_ & (t < b.t_track_end)
-            ex = x - ref[:, 0]
-            ey = y - ref[:, 1]
-            ez = z - ref[:, 2]
-            e2 = ex * ex + ey * ey + ez * ez
-            up = trk & (e2 > b.max_err2)
-            b.max_err2 = np.where(up, e2, b.max_err2)
-            t_err = up & (e2 > b.track2)
-            _end(status, fin, t_err, ExitStatus.TRACKING_ERROR)
-            fly_ &= ~t_err
-            reasons: dict[int, str] = {}
-            for j in np.flatnonzero(t_err):
-                reasons[int(j)] = (
-                    f"tracking error {math.sqrt(float(e2[j])):.1f} m exceeds "
-                    f"{b.flights[j].cfg.max_tracking_error_m:g} m at t={t:.2f} s"
-                )
-            for j in np.flatnonzero(fly_ & (t >= b.next_cp_t)):
-                msg = _checkpoints(b, int(j), t)
-                if msg is not None:
-                    reasons[int(j)] = msg
-                    fly_[j] = False
-                    fin[j] = True
-                    status[j] = _CODE[ExitStatus.WAYPOINT_MISSED]
-            on_ground = b.ncon > 0
-            gc = fly_ & on_ground & (ph != TAKEOFF) & (ph != LAND)
-            for j in np.flatnonzero(gc):
-                reasons[int(j)] = f"ground contact during {PHASES[ph[j]]} at t={t:.2f} s (crash)"
-            _end(status, fin, gc, ExitStatus.GROUND_CONTACT)
-            fly_ &= ~gc
-            landing = fly_ & (ph == LAND) & on_ground & (-b.land_tol < vz) & (vz < b.land_tol)
-            b.land_timer = np.where(landing, b.land_timer + cdt, np.where(fly_, 0.0, b.land_timer))
-            td = landing & (b.land_timer >= b.land_need)
-            if td.any():
-                b.touchdown_t[td] = t
-                b.touch_xy[td, 0] = x[td]
-                b.touch_xy[td, 1] = y[td]
-                b.t_end_idle[td] = t + b.idle_after[td]
-                b.ctrl[td] = 0.0
-                b.ctrl_on[td] = False
-            run = fly_ & (b.touchdown_t != b.touchdown_t)
-            if run.any():
-                out = b.ctl.update(
-                    q[:, 0:3], qv[:, 0:3], rm, qv[:, 3:6], ref, ~on_ground, None, run
-                )
-                b.ctrl[run] = out[run]
-                b.ctrl_on[run] = True
-                _end(status, fin, run & (ph == LAND) & (t > b.t_limit), ExitStatus.NO_TOUCHDOWN)
-            _end(status, fin, ~fin & (t > b.t_hard), ExitStatus.TIME_LIMIT)
-
-            # ---- external aerodynamic forces (world frame, at the CoM)
-            # parasite drag (sim.physics.aero.parasite_drag, by components) + the rotors'
-            # in-plane force (profile H-force + rotor drag; PowerChain.inplane_force_batch)
-            dx, dy, dz = parasite_drag(rx, ry, rz, b.rho, b.drag_area)
+                    b.S[:, S_ECTRL] += 0.5 * (p_el + b.S[:, S_PPREV]) * pdt
+                b.S[:, S_PPREV] = p_el
+                W = b.W
+                W[:, W_VOLT], W[:, W_AMP], W[:, W_PEL] = ps.voltage_v, ps.current_a, p_el
+                W[:, W_SHAFT], W[:, W_SOC], W[:, W_DEP] = ps.shaft_power_w, ps.soc, ps.depleted
             hx, hy = b.pc.inplane_force_batch(b.act, vb, b.rho)
-            hz = 0.0  # body frame -> world: R h
-            b.xfrc[:, 0] = dx + rm[:, 0] * hx + rm[:, 1] * hy + rm[:, 2] * hz
-            b.xfrc[:, 1] = dy + rm[:, 3] * hx + rm[:, 4] * hy + rm[:, 5] * hz
-            b.xfrc[:, 2] = dz + rm[:, 6] * hx + rm[:, 7] * hy + rm[:, 8] * hz
-
+            drag = np.stack(parasite_drag(rel[:, 0], rel[:, 1], rel[:, 2], b.rho, b.drag_area),
+                            axis=-1)  # fmt: skip
+            if log_now and jl == LOG_BLOCK:
+                _flush(b, jl, np.ones(k, dtype=bool))
+                jl = 0
+            ph_now = np.empty(k, dtype=np.int64)
+            lj = jl if log_now else 0  # the row the kernel writes (only when log_now)
+            c = b.ctl
+            _control(
+                t, cdt, log_now, b.q, b.qv, b.rm, b.act, b.ncon, b.ref[blk], b.ph[blk], b.W,
+                b.rho, b.wind, b.airspeed, b.P, b.S, b.cps, b.ncp, c.constants, c.integrals,
+                c.rows, c.n_rotors, c.tmax, 0.0, drag, hx, hy, status, ph_now, b.ctrl, b.xfrc,
+                b.log[lj], b.log_ph[lj],
+            )  # fmt: skip
+            unlogged = status == C_DIV  # a diverged vehicle logs nothing at this step
+            if log_now:
+                jl += 1
             now = time.perf_counter()
             b.wall += (now - wall_prev) / k
             wall_prev = now
+            fin = status != 0
             if fin.any():
-                unlogged = logged if logged is not None else np.zeros(k, dtype=bool)
-                _flush(b, jl, fin, unlogged)
+                _flush(b, jl, fin, unlogged if log_now else None)
                 for j in np.flatnonzero(fin):
-                    st = _CODES[status[j]]
-                    msg = reasons.get(int(j)) or _status_reason(b, int(j), st, t)
+                    st = _STATUSES[status[j] - 1]
+                    msg = _reason(b, int(j), st, t, int(ph_now[j]))
                     results[int(b.ids[j])] = _result(b, int(j), i, t, st, msg)
                 b.select(~fin)
                 if not len(b.ids):
@@ -511,45 +580,10 @@ def fly(flights: list[Flight]) -> list[Result]:
     return results  # type: ignore[return-value]
 
 
-_CODES: tuple[ExitStatus, ...] = (ExitStatus.OK, *[s for s in ExitStatus if s is not ExitStatus.OK])
-_CODE = {s: c for c, s in enumerate(_CODES)}
-
-
-def _end(status: np.ndarray, fin: np.ndarray, mask: np.ndarray, st: ExitStatus) -> None:
-    """Vehicles ``mask`` (not finished yet) finish now with status ``st``."""
-    m = mask & ~fin
-    if m.any():
-        status[m] = _CODE[st]
-        fin |= m
-
-
-def _checkpoints(b: _Batch, j: int, t: float) -> str | None:
-    """Vehicle ``j``'s due checkpoints: advance past the reached ones; the miss, if any."""
-    f = b.flights[j]
-    cps = f.traj.checkpoints
-    x, y, z = (float(c) for c in b.q[j, 0:3])
-    grace = f.cfg.waypoint_grace_s
-    while t >= b.next_cp_t[j]:
-        k_cp = int(b.k_cp[j])
-        cp = cps[k_cp][1]
-        d2 = (x - cp[0]) ** 2 + (y - cp[1]) ** 2 + (z - cp[2]) ** 2
-        if d2 <= b.wp_tol2[j]:
-            b.k_cp[j] = k_cp + 1
-            b.next_cp_t[j] = cps[k_cp + 1][0] if k_cp + 1 < len(cps) else math.inf
-        elif t > b.next_cp_t[j] + grace:
-            return (
-                f"did not reach {cps[k_cp][2]} within {grace:g} s of its scheduled "
-                f"time {float(b.next_cp_t[j]):.1f} s (distance {math.sqrt(d2):.1f} m)"
-            )
-        else:
-            return None
-    return None
-
-
 def _flush(b: _Batch, jl: int, which: np.ndarray, unlogged: np.ndarray | None = None) -> None:
-    """Hand the buffered log rows to the vehicles' own logs (all, or those in ``which``)."""
-    sel = np.flatnonzero(which) if which.any() else np.arange(len(b.ids))
-    for j in sel:
+    """Hand the first ``jl`` buffered log rows to the logs of the vehicles ``which``
+    (without the last row for those ``unlogged``)."""
+    for j in np.flatnonzero(which):
         n = jl - (1 if unlogged is not None and unlogged[j] else 0)
         f = b.flights[j]
         f.logs.append(b.log[:n, j].copy())
@@ -560,8 +594,9 @@ def _result(b: _Batch, j: int, i: int, t: float, status: ExitStatus, reason: str
     """The :class:`Result` of vehicle ``j``, finished at control step ``i`` (time ``t``)."""
     f = b.flights[j]
     x, y = float(b.q[j, 0]), float(b.q[j, 1])
-    td = float(b.touchdown_t[j])
-    armed = float(b.armed_t[j])
+    S = b.S[j]
+    td = float(S[S_TOUCHT])
+    armed = float(S[S_ARMEDT])
     flown = {
         "control_steps": float(i),
         "physics_steps": float(i * f.nsub),
@@ -571,13 +606,13 @@ def _result(b: _Batch, j: int, i: int, t: float, status: ExitStatus, reason: str
     gx, gy, _ = f.traj.goal
     t_stop = td if td == td else t
     log = np.concatenate(f.logs) if f.logs else np.empty((0, _NCOL))
-    phases = np.concatenate(f.phases) if f.phases else np.empty(0, dtype=np.int8)
+    phases = np.concatenate(f.phases) if f.phases else np.empty(0, dtype=np.int64)
     f.logs, f.phases = [], []
     return assemble(
         f.spec, f.payload_kg, f.seed, status, reason, log, phases,
-        float(b.e_ctrl[j]) / J_PER_WH,
-        math.hypot(float(b.touch_xy[j, 0]) - gx, float(b.touch_xy[j, 1]) - gy),
-        math.sqrt(float(b.max_err2[j])), t_stop - armed if armed == armed else 0.0,
+        float(S[S_ECTRL]) / J_PER_WH,
+        math.hypot(float(S[S_TOUCHX]) - gx, float(S[S_TOUCHY]) - gy),
+        math.sqrt(float(S[S_MAXERR2])), t_stop - armed if armed == armed else 0.0,
         float(b.wall[j]), flown,
     )  # fmt: skip
 
