@@ -11,7 +11,14 @@ Keys:
     realtime_factor: simulated seconds per wall second of that mission;
     mission_wall_s: wall time of one mission (default: 5 km at 10 m/s, one worker);
     missions_per_s: {"1": ..., "2": ...} missions per second through ``simulate_many`` with 1
-        and 2 worker processes (``--missions`` missions each);
+        and 2 worker processes (``--missions`` missions each, one lockstep batch per worker);
+    missions_per_s_serial / missions_per_s_batched: {"1", "8", "32", "128"} missions per second
+        on one worker for the batch mission (``--batch-distance``, default 1 km) flown one after
+        another (K separate ``simulate`` calls; measured on min(K, 8) missions) and as one
+        lockstep batch of K (``simulate_batch``);
+    batched_steps_per_s / batched_ratio: {K: ...} physics steps per second of wall time per
+        vehicle in the batch of K, and that against bare ``mj_step`` (the per-vehicle loop
+        cost; target >= 0.5 at K >= 32);
     plus the settings and a few outcomes of the mission (energy, landing error, success).
 
 Targets of issue 3 on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1.
@@ -29,7 +36,7 @@ import mujoco
 
 from sim.flight.control import GRAVITY_MS2
 from sim.flight.mission import StraightMission
-from sim.flight.runner import Job, SimConfig, simulate, simulate_many
+from sim.flight.runner import Job, SimConfig, simulate, simulate_batch, simulate_many
 from sim.physics.atmosphere import Environment
 from sim.vehicle.model import build_model
 from sim.vehicle.spec import load_platform
@@ -57,6 +64,49 @@ def bare_steps_per_s(platform: str, payload_kg: float, physics_dt_s: float, n: i
     return best
 
 
+BATCH_SIZES = (1, 8, 32, 128)
+"""Batch sizes K of the lockstep measurement."""
+
+
+def batched(
+    platform: str,
+    payload_kg: float,
+    mission: StraightMission,
+    config: SimConfig,
+    bare: float,
+    sizes: Sequence[int] = BATCH_SIZES,
+) -> dict[str, dict[str, float]]:
+    """Missions per second serial vs lockstep, and the per-vehicle loop cost, per batch size.
+
+    The K missions differ in their turbulence seed only (with turbulence off they fly the same
+    trajectory; the cost per step is the same for any mission).
+    """
+    serial: dict[str, float] = {}
+    per_s: dict[str, float] = {}
+    steps: dict[str, float] = {}
+    one = Job(platform, mission, Environment(), 0, payload_kg, config)
+    t0 = time.perf_counter()
+    n_serial = 0
+    for _ in range(min(max(sizes), 8)):
+        simulate_batch([one])
+        n_serial += 1
+    serial_rate = n_serial / (time.perf_counter() - t0)
+    for k in sizes:
+        jobs = [Job(platform, mission, Environment(), s, payload_kg, config) for s in range(k)]
+        t0 = time.perf_counter()
+        res = simulate_batch(jobs)
+        wall = time.perf_counter() - t0
+        per_s[str(k)] = k / wall
+        serial[str(k)] = serial_rate
+        steps[str(k)] = sum(r.extra["physics_steps"] for r in res) / wall
+    return {
+        "missions_per_s_serial": serial,
+        "missions_per_s_batched": per_s,
+        "batched_steps_per_s": steps,
+        "batched_ratio": {k: v / bare for k, v in steps.items()},
+    }
+
+
 def run(
     platform: str = "m100",
     payload_kg: float = 0.25,
@@ -65,6 +115,8 @@ def run(
     missions: int = 4,
     bare_steps: int = 200_000,
     config: SimConfig | None = None,
+    batch_distance_m: float = 1000.0,
+    batch_sizes: Sequence[int] = BATCH_SIZES,
 ) -> dict[str, object]:
     """Run the benchmark and return the JSON-able dict (see module docstring)."""
     cfg = config or SimConfig()
@@ -82,6 +134,9 @@ def run(
         t0 = time.perf_counter()
         simulate_many(jobs, workers=workers)
         per_s[str(workers)] = missions / (time.perf_counter() - t0)
+    short = StraightMission(distance_m=batch_distance_m, cruise_speed_ms=speed_ms, altitude_m=50.0)
+    lock = batched(platform, payload_kg, short, cfg, bare, batch_sizes)
+    ratios = lock["batched_ratio"]
     return {
         "bare_steps_per_s": bare,
         "loop_steps_per_s": loop,
@@ -90,6 +145,8 @@ def run(
         "mission_wall_s": res.wall_s,
         "mission_wall_s_median": walls[len(walls) // 2],
         "missions_per_s": per_s,
+        **lock,
+        "batch_distance_m": batch_distance_m,
         "control_step_us": 1e6 * res.wall_s / res.extra["control_steps"],
         "platform": platform,
         "payload_kg": payload_kg,
@@ -105,6 +162,9 @@ def run(
         "targets_met": {
             "ratio_ge_one_third": loop / bare >= 1.0 / 3.0,
             "mission_wall_lt_1s": res.wall_s < 1.0,
+            "batched_ratio_ge_half_at_k_ge_32": all(
+                v >= 0.5 for k, v in ratios.items() if int(k) >= 32
+            ),
         },
     }
 
@@ -159,6 +219,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--speed", type=float, default=10.0, help="cruise speed (m/s)")
     ap.add_argument("--missions", type=int, default=4, help="missions per worker-count run")
     ap.add_argument("--bare-steps", type=int, default=200_000)
+    ap.add_argument(
+        "--batch-distance", type=float, default=1000.0, help="mission of the batch runs (m)"
+    )
+    ap.add_argument(
+        "--batch-sizes", default=",".join(map(str, BATCH_SIZES)), help="K values, e.g. 1,8,32"
+    )
+    ap.add_argument("--power-dt", type=float, default=None, help="power-chain period (s)")
     d = SimConfig()
     ap.add_argument("--physics-dt", type=float, default=d.physics_dt_s, help="physics step (s)")
     ap.add_argument("--control-dt", type=float, default=d.control_dt_s, help="control period (s)")
@@ -174,10 +241,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     if a.missions < 1 or a.bare_steps < 1:
         ap.error("--missions and --bare-steps must be >= 1")
     try:
-        cfg = SimConfig(physics_dt_s=a.physics_dt, control_dt_s=a.control_dt)
+        sizes = tuple(int(v) for v in a.batch_sizes.split(","))
+    except ValueError:
+        ap.error(f"--batch-sizes must be integers separated by commas, got {a.batch_sizes!r}")
+    if not sizes or min(sizes) < 1:
+        ap.error("--batch-sizes must be >= 1")
+    try:
+        cfg = SimConfig(physics_dt_s=a.physics_dt, control_dt_s=a.control_dt, power_dt_s=a.power_dt)
     except ValueError as exc:
         ap.error(str(exc))
-    out = run(a.platform, a.payload, a.distance, a.speed, a.missions, a.bare_steps, cfg)
+    out = run(
+        a.platform, a.payload, a.distance, a.speed, a.missions, a.bare_steps, cfg,
+        a.batch_distance, sizes,
+    )  # fmt: skip
+    out["power_dt_s"] = cfg.power_dt_s
     print(json.dumps(out))
     return 0
 

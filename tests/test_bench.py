@@ -13,7 +13,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_bench_prints_one_json_object() -> None:
     out = subprocess.run(
         [sys.executable, "-m", "sim.bench", "--distance", "40", "--missions", "2",
-         "--bare-steps", "2000", "--platform", "iris", "--payload", "0.1"],
+         "--bare-steps", "2000", "--platform", "iris", "--payload", "0.1",
+         "--batch-distance", "30", "--batch-sizes", "1,3"],
         cwd=ROOT, capture_output=True, text=True, check=True, timeout=120,
     )  # fmt: skip
     lines = [ln for ln in out.stdout.splitlines() if ln.strip()]
@@ -25,3 +26,7 @@ def test_bench_prints_one_json_object() -> None:
     assert all(v > 0 for v in d["missions_per_s"].values())
     assert abs(d["ratio"] - d["loop_steps_per_s"] / d["bare_steps_per_s"]) < 1e-12
     assert d["mission_success"] is True
+    for k in ("missions_per_s_serial", "missions_per_s_batched", "batched_steps_per_s"):
+        assert set(d[k]) == {"1", "3"} and all(v > 0 for v in d[k].values()), k
+    for k, v in d["batched_ratio"].items():
+        assert abs(v - d["batched_steps_per_s"][k] / d["bare_steps_per_s"]) < 1e-12
