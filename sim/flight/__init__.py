@@ -5,5 +5,7 @@
 - :mod:`sim.flight.mission`  straight, hover and waypoint missions
 - :mod:`sim.flight.status`   :class:`ExitStatus`, how a flight ended
 - :mod:`sim.flight.result`   SimConfig, Result, the log columns, Eq. (1)
-- :mod:`sim.flight.runner`   MuJoCo rigid body + controller + aerodynamics + power chain
+- :mod:`sim.flight.runner`   public API: simulate, simulate_batch (lockstep), simulate_many, Job
+- :mod:`sim.flight.lockstep` the loop: K flights in lockstep (MuJoCo + controller + aerodynamics
+  + power chain)
 """
