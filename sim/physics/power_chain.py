@@ -31,6 +31,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import NamedTuple
 
+import numba
 import numpy as np
 
 from sim.physics.aero import (
@@ -73,12 +74,21 @@ class PowerSample(NamedTuple):
     depleted: bool
 
 
+@numba.njit(cache=True)
+def _row_sum_2d(a):
+    out = np.empty(a.shape[0])
+    for k in range(a.shape[0]):
+        acc = a[k, 0]
+        for j in range(1, a.shape[1]):
+            acc += a[k, j]
+        out[k] = acc
+    return out
+
+
 def _row_sum(a: np.ndarray) -> np.ndarray:
     """Sum over the last axis in a fixed left-to-right order (independent of the batch)."""
-    out = a[..., 0].copy()
-    for j in range(1, a.shape[-1]):
-        out += a[..., j]
-    return out
+    a = np.asarray(a, dtype=float)
+    return _row_sum_2d(np.ascontiguousarray(a.reshape(-1, a.shape[-1]))).reshape(a.shape[:-1])
 
 
 def rotor_shaft_power(
@@ -269,10 +279,10 @@ class PowerChain:
         vx, vy, vz = vb[:, 0], vb[:, 1], vb[:, 2]
         vxy = np.sqrt(vx * vx + vy * vy)
         moving = vxy > 0.0
+        flow = np.empty((len(vxy), 2))
         with np.errstate(divide="ignore", invalid="ignore"):
-            flow = np.stack(
-                [np.where(moving, vx / vxy, 1.0), np.where(moving, vy / vxy, 0.0)], axis=-1
-            )
+            flow[:, 0] = np.where(moving, vx / vxy, 1.0)
+            flow[:, 1] = np.where(moving, vy / vxy, 0.0)
         rho_c = np.asarray(rho, dtype=float)[:, None]
         shaft, p_ind, p_pro, omega, r = rotor_shaft_power(
             self.spec, t, vxy[:, None], vz[:, None], rho_c, self._guess, flow
