@@ -88,6 +88,8 @@ def _row_sum_2d(a):
 def _row_sum(a: np.ndarray) -> np.ndarray:
     """Sum over the last axis in a fixed left-to-right order (independent of the batch)."""
     a = np.asarray(a, dtype=float)
+    if a.ndim == 2 and a.flags.c_contiguous:
+        return _row_sum_2d(a)
     return _row_sum_2d(np.ascontiguousarray(a.reshape(-1, a.shape[-1]))).reshape(a.shape[:-1])
 
 
