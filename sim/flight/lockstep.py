@@ -216,8 +216,8 @@ def _air(q, qv, rm, wind, status, rel, airspeed, vb):
 
 @numba.njit(cache=True)
 def _control(t, cdt, log_now, q, qv, rm, act, ncon, ref, ph_sched, w, rho, wind, airspeed, P, S,
-             cps, ncp, cc, integ, rows, nrot, tmax, yaw0, drag, hx, hy, status, ph_out, ctrl,
-             xfrc, log_row, log_ph):  # fmt: skip
+             cps, ncp, cc, integ, rows, nrot, tmax, yaw0, dx, dy, dz, hx, hy, status, ph_out,
+             ctrl, xfrc, log_row, log_ph):  # fmt: skip
     """Everything of a control step after the power chain, for each vehicle still flying:
     log row, termination and divergence checks (in this order), landing detection, the
     controller (:func:`sim.flight.control.cascade_one`) and the external forces."""
@@ -326,9 +326,9 @@ def _control(t, cdt, log_now, q, qv, rm, act, ncon, ref, ph_sched, w, rho, wind,
         # ---- external aerodynamic forces (world frame, at the CoM): parasite drag + the
         # rotors' in-plane force (body frame -> world: R h, h = (hx, hy, 0))
         hxk, hyk, hz = hx[k], hy[k], 0.0
-        xfrc[k, 0] = drag[k, 0] + r[0] * hxk + r[1] * hyk + r[2] * hz
-        xfrc[k, 1] = drag[k, 1] + r[3] * hxk + r[4] * hyk + r[5] * hz
-        xfrc[k, 2] = drag[k, 2] + r[6] * hxk + r[7] * hyk + r[8] * hz
+        xfrc[k, 0] = dx[k] + r[0] * hxk + r[1] * hyk + r[2] * hz
+        xfrc[k, 1] = dy[k] + r[3] * hxk + r[4] * hyk + r[5] * hz
+        xfrc[k, 2] = dz[k] + r[6] * hxk + r[7] * hyk + r[8] * hz
 
 
 class _Batch:
@@ -366,8 +366,11 @@ class _Batch:
         self.wind = np.array([f.wind.velocity(0.0, 0.0, 0.0) for f in flights], dtype=float)
         self.airspeed = np.zeros(k)
         self.W = np.zeros((k, 6))  # the power chain's output, held between its steps
-        self.hxy = np.zeros((k, 2))
         self.wall = np.zeros(k)
+        self.status = np.zeros(k, dtype=np.int64)  # per-step scratch
+        self.rel = np.empty((k, 3))
+        self.vb = np.empty((k, 3))
+        self.ph_now = np.empty(k, dtype=np.int64)
         # MuJoCo state copies and commands
         self.q = np.empty((k, 7))
         self.qv = np.empty((k, 6))
@@ -438,8 +441,9 @@ class _Batch:
             rm[:] = xmat
             ncon[j] = d.ncon
 
-    _ROWS = ("ids", "P", "S", "cps", "ncp", "drag_area", "rho", "wind", "airspeed", "W", "hxy",
-             "wall", "q", "qv", "act", "rm", "ncon", "ctrl", "xfrc")  # fmt: skip
+    _ROWS = ("ids", "P", "S", "cps", "ncp", "drag_area", "rho", "wind", "airspeed", "W", "wall",
+             "status", "rel", "vb", "ph_now", "q", "qv", "act", "rm", "ncon", "ctrl",
+             "xfrc")  # fmt: skip
 
     def select(self, keep: np.ndarray) -> None:
         """Keep the vehicles ``keep`` (boolean mask) in every array."""
@@ -522,9 +526,8 @@ def fly(flights: list[Flight]) -> list[Result]:
             for j in b.turbulent:
                 h = float(b.q[j, 2] - b.P[j, P_Z0])
                 b.wind[j] = b.flights[j].wind.velocity(t, h, float(b.airspeed[j]))
-            status = np.zeros(k, dtype=np.int64)
-            rel = np.empty((k, 3))
-            vb = np.empty((k, 3))
+            status, rel, vb, ph_now = b.status, b.rel, b.vb, b.ph_now
+            status[:] = 0
             _air(b.q, b.qv, b.rm, b.wind, status, rel, b.airspeed, vb)
             log_now = i % log_every == 0
             if log_now:  # density at the log rate: it changes by ~1e-4 per metre of height
@@ -542,18 +545,16 @@ def fly(flights: list[Flight]) -> list[Result]:
                 W[:, W_VOLT], W[:, W_AMP], W[:, W_PEL] = ps.voltage_v, ps.current_a, p_el
                 W[:, W_SHAFT], W[:, W_SOC], W[:, W_DEP] = ps.shaft_power_w, ps.soc, ps.depleted
             hx, hy = b.pc.inplane_force_batch(b.act, vb, b.rho)
-            drag = np.stack(parasite_drag(rel[:, 0], rel[:, 1], rel[:, 2], b.rho, b.drag_area),
-                            axis=-1)  # fmt: skip
+            dx, dy, dz = parasite_drag(rel[:, 0], rel[:, 1], rel[:, 2], b.rho, b.drag_area)
             if log_now and jl == LOG_BLOCK:
                 _flush(b, jl, np.ones(k, dtype=bool))
                 jl = 0
-            ph_now = np.empty(k, dtype=np.int64)
             lj = jl if log_now else 0  # the row the kernel writes (only when log_now)
             c = b.ctl
             _control(
                 t, cdt, log_now, b.q, b.qv, b.rm, b.act, b.ncon, b.ref[blk], b.ph[blk], b.W,
                 b.rho, b.wind, b.airspeed, b.P, b.S, b.cps, b.ncp, c.constants, c.integrals,
-                c.rows, c.n_rotors, c.tmax, 0.0, drag, hx, hy, status, ph_now, b.ctrl, b.xfrc,
+                c.rows, c.n_rotors, c.tmax, 0.0, dx, dy, dz, hx, hy, status, ph_now, b.ctrl, b.xfrc,
                 b.log[lj], b.log_ph[lj],
             )  # fmt: skip
             unlogged = status == C_DIV  # a diverged vehicle logs nothing at this step
