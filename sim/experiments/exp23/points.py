@@ -314,23 +314,19 @@ def points_for(
 
 
 def make_batches(points: Sequence[Point], batch_size: int) -> dict[str, list[Point]]:
-    """Chunk the key-sorted points into batches of ``batch_size`` (the last may be smaller).
+    """Cut the points into batches of ``batch_size`` (the last may be smaller).
 
-    Points are ordered by an estimate of their cost (mission time ~ 1/speed) interleaved
-    round-robin so that batches take similar wall time; the assignment depends only on the set
-    of points and ``batch_size``.
+    A batch is flown as one lockstep batch (:func:`sim.flight.runner.simulate_batch`), whose
+    cost is set by its longest mission times the vehicles still flying: so the points are
+    ordered by platform and then by speed (mission time ~ 1/speed), and the batches are
+    consecutive runs of that order, each one platform and similar mission times as far as
+    possible. The assignment depends only on the set of points and ``batch_size``.
     """
     if batch_size < 1:
         raise ValueError(f"batch_size must be >= 1, got {batch_size}")
-    uniq = sorted(set(points), key=lambda p: p.key)
+    uniq = sorted(set(points), key=lambda p: (p.platform, p.speed_ms, p.key))
     n_batches = max(1, math.ceil(len(uniq) / batch_size))
-    # Longest first (lowest speed), then deal them out like cards: balanced batch costs.
-    by_cost = sorted(uniq, key=lambda p: (p.speed_ms, p.key))
-    batches: dict[str, list[Point]] = {f"b{i:03d}": [] for i in range(n_batches)}
-    ids = list(batches)
-    for i, p in enumerate(by_cost):
-        batches[ids[i % n_batches]].append(p)
-    return batches
+    return {f"b{i:03d}": uniq[i * batch_size : (i + 1) * batch_size] for i in range(n_batches)}
 
 
 def batch_ids(
