@@ -156,7 +156,9 @@ class Result:
             (landing tail excluded).
         flight_time_s: time between leaving idle_before and touchdown (or the end).
         platform, payload_kg, seed: inputs.
-        wall_s: wall-clock time of the run (not deterministic, excluded from comparisons).
+        wall_s: wall-clock time of the run, the flight's share of its lockstep batch's (each step
+            split equally among the vehicles flying in it); not deterministic, excluded from
+            comparisons.
         extra: control/physics step counts, touchdown time, horizontal distance flown.
         status: :class:`sim.flight.status.ExitStatus`, how the flight ended (``reason`` has
             the details in words).
