@@ -14,7 +14,7 @@ Keys:
         and 2 worker processes (``--missions`` missions each, one lockstep batch per worker);
     missions_per_s_serial / missions_per_s_batched: {"1", "8", "32", "128"} missions per second
         on one worker for the batch mission (``--batch-distance``, default 1 km) flown one after
-        another (K separate ``simulate`` calls; measured on min(K, 8) missions) and as one
+        another (K separate ``simulate`` calls; measured on 4 missions) and as one
         lockstep batch of K (``simulate_batch``);
     batched_steps_per_s / batched_ratio: {K: ...} physics steps per second of wall time per
         vehicle in the batch of K, and that against bare ``mj_step`` (the per-vehicle loop
@@ -87,7 +87,7 @@ def batched(
     one = Job(platform, mission, Environment(), 0, payload_kg, config)
     t0 = time.perf_counter()
     n_serial = 0
-    for _ in range(min(max(sizes), 8)):
+    for _ in range(min(max(sizes), 4)):
         simulate_batch([one])
         n_serial += 1
     serial_rate = n_serial / (time.perf_counter() - t0)

@@ -28,6 +28,7 @@ Per rotor i with thrust T_i, and the vehicle's air-relative velocity in the body
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -83,6 +84,29 @@ def _row_sum_2d(a):
             acc += a[k, j]
         out[k] = acc
     return out
+
+
+@numba.njit(cache=True)
+def _inplane_flow(vb):
+    """Per vehicle (rows of ``vb``, air-relative velocity in body axes): in-plane speed (K, 1),
+    axial velocity (K, 1), unit in-plane flow direction (K, 2; +x when there is no in-plane
+    flow) and whether the inflow warm start is kept (climb or level flight, (K, 1))."""
+    k = vb.shape[0]
+    vxy = np.empty((k, 1))
+    vz = np.empty((k, 1))
+    flow = np.empty((k, 2))
+    climb = np.empty((k, 1), dtype=np.bool_)
+    for j in range(k):
+        vx, vy = vb[j, 0], vb[j, 1]
+        v = math.sqrt(vx * vx + vy * vy)
+        vxy[j, 0] = v
+        vz[j, 0] = vb[j, 2]
+        if v > 0.0:
+            flow[j, 0], flow[j, 1] = vx / v, vy / v
+        else:
+            flow[j, 0], flow[j, 1] = 1.0, 0.0
+        climb[j, 0] = vb[j, 2] >= 0.0
+    return vxy, vz, flow, climb
 
 
 def _row_sum(a: np.ndarray) -> np.ndarray:
@@ -277,23 +301,12 @@ class PowerChain:
         is warm-started from its previous root in climb and level flight.
         """
         t = np.asarray(thrusts_n, dtype=float)
-        vb = np.asarray(v_air_body, dtype=float)
-        vx, vy, vz = vb[:, 0], vb[:, 1], vb[:, 2]
-        vxy = np.sqrt(vx * vx + vy * vy)
-        moving = vxy > 0.0
-        flow = np.empty((len(vxy), 2))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            flow[:, 0] = np.where(moving, vx / vxy, 1.0)
-            flow[:, 1] = np.where(moving, vy / vxy, 0.0)
+        vxy, vz, flow, climb = _inplane_flow(np.ascontiguousarray(v_air_body, dtype=float))
         rho_c = np.asarray(rho, dtype=float)[:, None]
         shaft, p_ind, p_pro, omega, r = rotor_shaft_power(
-            self.spec, t, vxy[:, None], vz[:, None], rho_c, self._guess, flow
+            self.spec, t, vxy, vz, rho_c, self._guess, flow
         )
-        climb = vz >= 0.0
-        if climb.all():
-            self._guess = r
-        else:
-            self._guess = np.where(climb[:, None], r, self._guess)
+        np.copyto(self._guess, r, where=climb)
         p_motor = motor_input(shaft, omega, *self._motor)[0]
         p_batt = esc_input_power(_row_sum(p_motor), self._esc) + self._avionics
         volt, amp, soc, dep = self.bank.step_power(p_batt, dt)
