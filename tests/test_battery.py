@@ -5,9 +5,11 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
 import pytest
 
 from sim.physics.battery import (
+    BatteryBank,
     TheveninBattery,
     capacity_factor,
     ocv_per_cell,
@@ -102,3 +104,18 @@ def test_depletion_by_cutoff_and_by_power() -> None:
     assert r.depleted and big.soc == 1.0
     with pytest.raises(ValueError, match="soc0"):
         TheveninBattery(SPEC, 25.0, 1.2)
+
+
+def test_bank_equals_single_batteries_bit_for_bit() -> None:
+    """A BatteryBank's battery k follows exactly the single battery with the same inputs."""
+    specs = [SPEC, load_platform("iris").battery, load_platform("octocopter").battery]
+    temps, socs = (25.0, 0.0, 40.0), (1.0, 0.6, 0.3)
+    singles = [TheveninBattery(s, t, q) for s, t, q in zip(specs, temps, socs, strict=True)]
+    bank = BatteryBank([TheveninBattery(b.spec, b.temperature_c, b.soc) for b in singles])
+    for step in range(400):
+        p = [50.0 + 7.0 * step, 900.0 * (step % 3), 40.0]
+        v, i, soc, dep = bank.step_power(np.array(p), 0.5)
+        for k, b in enumerate(singles):
+            one = b.step_power(p[k], 0.5)
+            assert (float(v[k]), float(i[k]), float(soc[k]), bool(dep[k])) == tuple(one)
+    assert dep.any()  # the loads were chosen to run some pack out

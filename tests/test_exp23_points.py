@@ -144,3 +144,14 @@ def test_batch_params_exclude_aggregate_only_keys_but_keep_every_point():
     assert points_for("exp3", batch_config(exp3), batch_config(exp2)) == points_for(
         "exp3", exp3, exp2
     )
+
+
+def test_batches_hold_one_platform_and_neighbouring_speeds():
+    """Lockstep batches: consecutive runs of the (platform, speed) order, fullest first."""
+    pts = _pts(11) + [Point("octocopter", 1.0, float(v), BASE, 0) for v in range(2, 10)]
+    batches = list(make_batches(pts, 5).values())
+    assert len(pts) % 5 != 0 and [len(b) for b in batches] == [5] * (len(pts) // 5) + [1]
+    order = [(p.platform, p.speed_ms) for b in batches for p in b]
+    assert order == sorted(order)
+    # 33 iris points: six batches of iris alone, then one shared with the octocopter
+    assert [len({p.platform for p in b}) for b in batches] == [1] * 6 + [2] + [1] * 2

@@ -44,15 +44,15 @@ def _jobs() -> list[Job]:
         altitudes_m=(10.0, 15.0, 10.0),
         hover_at_waypoints_s=2.0,
     )
+    gusty = Environment(wind_enu_ms=(4.0, 0.0, 0.0), turbulence_sigma_ms=1.0)
+    strict = SimConfig(waypoint_tolerance_m=0.001, waypoint_grace_s=0.5)
     return [
         Job("m100", _mission(), payload_kg=0.0),
         Job("m100", _mission(speed=12.0), Environment(wind_enu_ms=(0.0, -5.0, 0.0)), 0, 0.5),
-        Job("m100", _mission(speed=5.0), Environment(wind_enu_ms=(4.0, 0.0, 0.0),
-            turbulence_sigma_ms=1.0), seed=3, payload_kg=0.25),  # fmt: skip
+        Job("m100", _mission(speed=5.0), gusty, seed=3, payload_kg=0.25),
         Job("m100", _mission(), payload_kg=0.25, gain_scale=40.0),  # diverges
         Job(small, _mission(distance=400.0, speed=4.0), payload_kg=0.5),  # battery runs out
-        Job("m100", _mission(), payload_kg=0.25,
-            config=SimConfig(waypoint_tolerance_m=0.001, waypoint_grace_s=0.5)),  # fmt: skip
+        Job("m100", _mission(), payload_kg=0.25, config=strict),  # misses its waypoint
         Job("m100", _mission(), payload_kg=50.0),  # infeasible
         Job("m100", route, Environment(temperature_c=5.0, relative_humidity_pct=90.0), 0, 1.0),
         Job("iris", _mission(speed=10.0), Environment(wind_enu_ms=(1.0, 2.0, 0.0)), 0, 0.3),

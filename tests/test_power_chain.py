@@ -177,3 +177,29 @@ def test_inplane_force_sum() -> None:
         for t in thrusts
     )
     assert hx == pytest.approx(ex, rel=1e-12) and hx < 0 < hy and hz == 0.0
+
+
+@pytest.mark.parametrize("name", ["m100", "octocopter"])
+def test_batch_rows_equal_single_chains_bit_for_bit(name: str) -> None:
+    """A batch of K chains gives each vehicle exactly the numbers its own chain gives."""
+    spec = load_platform(name)
+    rng = np.random.default_rng(5)
+    k = 13
+    envs = [Environment(temperature_c=float(rng.uniform(-5.0, 35.0))) for _ in range(k)]
+    batch = PowerChain.batch([spec] * k, envs, [1.0] * k)
+    singles = [PowerChain(spec, e) for e in envs]
+    for _ in range(40):
+        t = rng.uniform(0.0, 12.0, (k, spec.n_rotors))
+        t[rng.random(t.shape) < 0.05] = 0.0  # a stopped rotor now and then
+        vb = rng.normal(0.0, 8.0, (k, 3))
+        vb[rng.random(k) < 0.2, :2] = 0.0  # no in-plane flow
+        rho = rng.uniform(1.0, 1.3, k)
+        got = batch.step_batch(t, vb, rho, 0.02)
+        hx, hy = batch.inplane_force_batch(t, vb, rho)
+        for j in range(k):
+            one = singles[j].step(t[j], tuple(vb[j]), float(rho[j]), 0.02)
+            assert tuple(float(v[j]) for v in got[:7]) == tuple(one[:7])
+            h = singles[j].inplane_force_body(t[j], tuple(vb[j]), float(rho[j]))
+            assert (float(hx[j]), float(hy[j])) == h[:2]
+    with pytest.raises(ValueError, match="share rotors"):
+        PowerChain.batch([spec, load_platform("iris")], [ENV, ENV], [1.0, 1.0])
