@@ -21,7 +21,9 @@ Keys:
         cost; target >= 0.5 at K >= 32);
     plus the settings and a few outcomes of the mission (energy, landing error, success).
 
-Targets of issue 3 on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1.
+Targets on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1 (issue 3, the
+serial loop before the array-first physics), batched_ratio >= 0.5 at K >= 32 (issue 15).
+``--power-dt 0.1`` measures with the power chain at the log rate, as Experiments 2-3 run.
 """
 
 from __future__ import annotations

@@ -1,5 +1,9 @@
 """Run one batch of closed-loop missions (Experiments 2 and 3) and write it as CSV.
 
+A batch (:func:`sim.experiments.exp23.points.make_batches`) is flown as one lockstep batch
+(:func:`sim.flight.runner.simulate_batch`); each row is the one the point gets when flown
+alone (:func:`run_point`), whatever batch it is in.
+
 Battery capacity: the paper's Eq. (9) ignores the battery's capacity, and at 2-3 m/s some real
 packs cannot fly the 5 km. Every point is flown ONCE, with the platform's pack scaled to
 ``capacity_factor`` times its capacity (same cells, OCV curve, resistances, cut-off and mass:
