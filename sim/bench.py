@@ -13,9 +13,9 @@ Keys:
     missions_per_s: {"1": ..., "2": ...} missions per second through ``simulate_many`` with 1
         and 2 worker processes (``--missions`` missions each, one lockstep batch per worker);
     missions_per_s_serial / missions_per_s_batched: {"1", "8", "32", "128"} missions per second
-        on one worker for the batch mission (``--batch-distance``, default 1 km) flown one after
-        another (K separate ``simulate`` calls; measured on 4 missions) and as one
-        lockstep batch of K (``simulate_batch``);
+        on one worker for the batch mission (``--batch-distance``, default 500 m) flown one
+        after another (separate ``simulate`` calls; measured on 4 missions, which are also
+        the K = 1 entry) and as one lockstep batch of K (``simulate_batch``);
     batched_steps_per_s / batched_ratio: {K: ...} physics steps per second of wall time per
         vehicle in the batch of K, and that against bare ``mj_step`` (the per-vehicle loop
         cost; target >= 0.5 at K >= 32);
@@ -68,6 +68,8 @@ def bare_steps_per_s(platform: str, payload_kg: float, physics_dt_s: float, n: i
 
 BATCH_SIZES = (1, 8, 32, 128)
 """Batch sizes K of the lockstep measurement."""
+SERIAL_MISSIONS = 4
+"""Missions flown one after another for the serial rate (and K = 1)."""
 
 
 def batched(
@@ -88,18 +90,20 @@ def batched(
     steps: dict[str, float] = {}
     one = Job(platform, mission, Environment(), 0, payload_kg, config)
     t0 = time.perf_counter()
-    n_serial = 0
-    for _ in range(min(max(sizes), 4)):
-        simulate_batch([one])
-        n_serial += 1
-    serial_rate = n_serial / (time.perf_counter() - t0)
+    alone = [simulate_batch([one])[0] for _ in range(SERIAL_MISSIONS)]
+    wall = time.perf_counter() - t0
+    serial_rate = SERIAL_MISSIONS / wall
+    serial_steps = sum(r.extra["physics_steps"] for r in alone) / wall
     for k in sizes:
+        serial[str(k)] = serial_rate
+        if k == 1:  # a batch of one is the serial run
+            per_s["1"], steps["1"] = serial_rate, serial_steps
+            continue
         jobs = [Job(platform, mission, Environment(), s, payload_kg, config) for s in range(k)]
         t0 = time.perf_counter()
         res = simulate_batch(jobs)
         wall = time.perf_counter() - t0
         per_s[str(k)] = k / wall
-        serial[str(k)] = serial_rate
         steps[str(k)] = sum(r.extra["physics_steps"] for r in res) / wall
     return {
         "missions_per_s_serial": serial,
@@ -114,10 +118,10 @@ def run(
     payload_kg: float = 0.25,
     distance_m: float = 5000.0,
     speed_ms: float = 10.0,
-    missions: int = 4,
+    missions: int = 2,
     bare_steps: int = 200_000,
     config: SimConfig | None = None,
-    batch_distance_m: float = 1000.0,
+    batch_distance_m: float = 500.0,
     batch_sizes: Sequence[int] = BATCH_SIZES,
 ) -> dict[str, object]:
     """Run the benchmark and return the JSON-able dict (see module docstring)."""
@@ -125,7 +129,8 @@ def run(
     env = Environment()
     mission = StraightMission(distance_m=distance_m, cruise_speed_ms=speed_ms, altitude_m=50.0)
     bare = bare_steps_per_s(platform, payload_kg, cfg.physics_dt_s, bare_steps)
-    simulate(platform, mission, env, 0, payload_kg, config=cfg)  # warm caches / imports
+    short = StraightMission(distance_m=batch_distance_m, cruise_speed_ms=speed_ms, altitude_m=50.0)
+    simulate(platform, short, env, 0, payload_kg, config=cfg)  # warm caches / imports
     runs = [simulate(platform, mission, env, 0, payload_kg, config=cfg) for _ in range(BEST_OF)]
     res = min(runs, key=lambda r: r.wall_s)
     walls = sorted(r.wall_s for r in runs)
@@ -136,7 +141,6 @@ def run(
         t0 = time.perf_counter()
         simulate_many(jobs, workers=workers)
         per_s[str(workers)] = missions / (time.perf_counter() - t0)
-    short = StraightMission(distance_m=batch_distance_m, cruise_speed_ms=speed_ms, altitude_m=50.0)
     lock = batched(platform, payload_kg, short, cfg, bare, batch_sizes)
     ratios = lock["batched_ratio"]
     return {
@@ -219,10 +223,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--payload", type=float, default=0.25, help="payload (kg)")
     ap.add_argument("--distance", type=float, default=5000.0, help="mission distance (m)")
     ap.add_argument("--speed", type=float, default=10.0, help="cruise speed (m/s)")
-    ap.add_argument("--missions", type=int, default=4, help="missions per worker-count run")
+    ap.add_argument("--missions", type=int, default=2, help="missions per worker-count run")
     ap.add_argument("--bare-steps", type=int, default=200_000)
     ap.add_argument(
-        "--batch-distance", type=float, default=1000.0, help="mission of the batch runs (m)"
+        "--batch-distance", type=float, default=500.0, help="mission of the batch runs (m)"
     )
     ap.add_argument(
         "--batch-sizes", default=",".join(map(str, BATCH_SIZES)), help="K values, e.g. 1,8,32"
