@@ -11,10 +11,19 @@ Keys:
     realtime_factor: simulated seconds per wall second of that mission;
     mission_wall_s: wall time of one mission (default: 5 km at 10 m/s, one worker);
     missions_per_s: {"1": ..., "2": ...} missions per second through ``simulate_many`` with 1
-        and 2 worker processes (``--missions`` missions each);
+        and 2 worker processes (``--missions`` missions each, one lockstep batch per worker);
+    missions_per_s_serial / missions_per_s_batched: {"1", "8", "32", "128"} missions per second
+        on one worker for the batch mission (``--batch-distance``, default 500 m) flown one
+        after another (separate ``simulate`` calls; measured on 4 missions, which are also
+        the K = 1 entry) and as one lockstep batch of K (``simulate_batch``);
+    batched_steps_per_s / batched_ratio: {K: ...} physics steps per second of wall time per
+        vehicle in the batch of K, and that against bare ``mj_step`` (the per-vehicle loop
+        cost; target >= 0.5 at K >= 32);
     plus the settings and a few outcomes of the mission (energy, landing error, success).
 
-Targets of issue 3 on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1.
+Targets on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1 (issue 3, the
+serial loop before the array-first physics), batched_ratio >= 0.5 at K >= 32 (issue 15).
+``--power-dt 0.1`` measures with the power chain at the log rate, as Experiments 2-3 run.
 
 ``python -m sim.bench --planner`` instead times the planner's command line as a user meets it,
 each command a fresh process (:func:`planner_bench`), and prints ONE JSON object with, per
@@ -41,7 +50,7 @@ import mujoco
 
 from sim.flight.control import GRAVITY_MS2
 from sim.flight.mission import StraightMission
-from sim.flight.runner import Job, SimConfig, simulate, simulate_many
+from sim.flight.runner import Job, SimConfig, simulate, simulate_batch, simulate_many
 from sim.physics.atmosphere import Environment
 from sim.vehicle.model import build_model
 from sim.vehicle.spec import load_platform
@@ -69,21 +78,71 @@ def bare_steps_per_s(platform: str, payload_kg: float, physics_dt_s: float, n: i
     return best
 
 
+BATCH_SIZES = (1, 8, 32, 128)
+"""Batch sizes K of the lockstep measurement."""
+SERIAL_MISSIONS = 4
+"""Missions flown one after another for the serial rate (and K = 1)."""
+
+
+def batched(
+    platform: str,
+    payload_kg: float,
+    mission: StraightMission,
+    config: SimConfig,
+    bare: float,
+    sizes: Sequence[int] = BATCH_SIZES,
+) -> dict[str, dict[str, float]]:
+    """Missions per second serial vs lockstep, and the per-vehicle loop cost, per batch size.
+
+    The K missions differ in their turbulence seed only (with turbulence off they fly the same
+    trajectory; the cost per step is the same for any mission).
+    """
+    serial: dict[str, float] = {}
+    per_s: dict[str, float] = {}
+    steps: dict[str, float] = {}
+    one = Job(platform, mission, Environment(), 0, payload_kg, config)
+    t0 = time.perf_counter()
+    alone = [simulate_batch([one])[0] for _ in range(SERIAL_MISSIONS)]
+    wall = time.perf_counter() - t0
+    serial_rate = SERIAL_MISSIONS / wall
+    serial_steps = sum(r.extra["physics_steps"] for r in alone) / wall
+    for k in sizes:
+        serial[str(k)] = serial_rate
+        if k == 1:  # a batch of one is the serial run
+            per_s["1"], steps["1"] = serial_rate, serial_steps
+            continue
+        jobs = [Job(platform, mission, Environment(), s, payload_kg, config) for s in range(k)]
+        t0 = time.perf_counter()
+        res = simulate_batch(jobs)
+        wall = time.perf_counter() - t0
+        per_s[str(k)] = k / wall
+        steps[str(k)] = sum(r.extra["physics_steps"] for r in res) / wall
+    return {
+        "missions_per_s_serial": serial,
+        "missions_per_s_batched": per_s,
+        "batched_steps_per_s": steps,
+        "batched_ratio": {k: v / bare for k, v in steps.items()},
+    }
+
+
 def run(
     platform: str = "m100",
     payload_kg: float = 0.25,
     distance_m: float = 5000.0,
     speed_ms: float = 10.0,
-    missions: int = 4,
+    missions: int = 2,
     bare_steps: int = 200_000,
     config: SimConfig | None = None,
+    batch_distance_m: float = 500.0,
+    batch_sizes: Sequence[int] = BATCH_SIZES,
 ) -> dict[str, object]:
     """Run the benchmark and return the JSON-able dict (see module docstring)."""
     cfg = config or SimConfig()
     env = Environment()
     mission = StraightMission(distance_m=distance_m, cruise_speed_ms=speed_ms, altitude_m=50.0)
     bare = bare_steps_per_s(platform, payload_kg, cfg.physics_dt_s, bare_steps)
-    simulate(platform, mission, env, 0, payload_kg, config=cfg)  # warm caches / imports
+    short = StraightMission(distance_m=batch_distance_m, cruise_speed_ms=speed_ms, altitude_m=50.0)
+    simulate(platform, short, env, 0, payload_kg, config=cfg)  # warm caches / imports
     runs = [simulate(platform, mission, env, 0, payload_kg, config=cfg) for _ in range(BEST_OF)]
     res = min(runs, key=lambda r: r.wall_s)
     walls = sorted(r.wall_s for r in runs)
@@ -94,6 +153,8 @@ def run(
         t0 = time.perf_counter()
         simulate_many(jobs, workers=workers)
         per_s[str(workers)] = missions / (time.perf_counter() - t0)
+    lock = batched(platform, payload_kg, short, cfg, bare, batch_sizes)
+    ratios = lock["batched_ratio"]
     return {
         "bare_steps_per_s": bare,
         "loop_steps_per_s": loop,
@@ -102,6 +163,8 @@ def run(
         "mission_wall_s": res.wall_s,
         "mission_wall_s_median": walls[len(walls) // 2],
         "missions_per_s": per_s,
+        **lock,
+        "batch_distance_m": batch_distance_m,
         "control_step_us": 1e6 * res.wall_s / res.extra["control_steps"],
         "platform": platform,
         "payload_kg": payload_kg,
@@ -117,6 +180,9 @@ def run(
         "targets_met": {
             "ratio_ge_one_third": loop / bare >= 1.0 / 3.0,
             "mission_wall_lt_1s": res.wall_s < 1.0,
+            "batched_ratio_ge_half_at_k_ge_32": all(
+                v >= 0.5 for k, v in ratios.items() if int(k) >= 32
+            ),
         },
     }
 
@@ -255,8 +321,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--payload", type=float, default=0.25, help="payload (kg)")
     ap.add_argument("--distance", type=float, default=5000.0, help="mission distance (m)")
     ap.add_argument("--speed", type=float, default=10.0, help="cruise speed (m/s)")
-    ap.add_argument("--missions", type=int, default=4, help="missions per worker-count run")
+    ap.add_argument("--missions", type=int, default=2, help="missions per worker-count run")
     ap.add_argument("--bare-steps", type=int, default=200_000)
+    ap.add_argument(
+        "--batch-distance", type=float, default=500.0, help="mission of the batch runs (m)"
+    )
+    ap.add_argument(
+        "--batch-sizes", default=",".join(map(str, BATCH_SIZES)), help="K values, e.g. 1,8,32"
+    )
+    ap.add_argument("--power-dt", type=float, default=None, help="power-chain period (s)")
     d = SimConfig()
     ap.add_argument("--physics-dt", type=float, default=d.physics_dt_s, help="physics step (s)")
     ap.add_argument("--control-dt", type=float, default=d.control_dt_s, help="control period (s)")
@@ -286,10 +359,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     if a.missions < 1 or a.bare_steps < 1:
         ap.error("--missions and --bare-steps must be >= 1")
     try:
-        cfg = SimConfig(physics_dt_s=a.physics_dt, control_dt_s=a.control_dt)
+        sizes = tuple(int(v) for v in a.batch_sizes.split(","))
+    except ValueError:
+        ap.error(f"--batch-sizes must be integers separated by commas, got {a.batch_sizes!r}")
+    if not sizes or min(sizes) < 1:
+        ap.error("--batch-sizes must be >= 1")
+    try:
+        cfg = SimConfig(physics_dt_s=a.physics_dt, control_dt_s=a.control_dt, power_dt_s=a.power_dt)
     except ValueError as exc:
         ap.error(str(exc))
-    out = run(a.platform, a.payload, a.distance, a.speed, a.missions, a.bare_steps, cfg)
+    out = run(
+        a.platform, a.payload, a.distance, a.speed, a.missions, a.bare_steps, cfg,
+        a.batch_distance, sizes,
+    )  # fmt: skip
+    out["power_dt_s"] = cfg.power_dt_s
     print(json.dumps(out))
     return 0
 

@@ -174,3 +174,14 @@ def test_parameter_sets_have_their_own_keys_and_batches() -> None:
     with pytest.raises(ValueError, match="parameter_sets must be distinct"):
         parameter_sets({"parameter_sets": ["paper", "guess"]})
     assert parameter_sets({}) == ["paper"]
+
+
+def test_batches_hold_one_platform_and_neighbouring_speeds():
+    """Lockstep batches: consecutive runs of the (platform, speed) order, fullest first."""
+    pts = _pts(11) + [Point("octocopter", 1.0, float(v), BASE, 0) for v in range(2, 10)]
+    batches = list(make_batches(pts, 5).values())
+    assert len(pts) % 5 != 0 and [len(b) for b in batches] == [5] * (len(pts) // 5) + [1]
+    order = [(p.platform, p.speed_ms) for b in batches for p in b]
+    assert order == sorted(order)
+    # 33 iris points: six batches of iris alone, then one shared with the octocopter
+    assert [len({p.platform for p in b}) for b in batches] == [1] * 6 + [2] + [1] * 2
