@@ -87,6 +87,18 @@ report:
   margin_mm: 20
   # Minimum resolution of a PNG figure at its printed width; lower-resolution PNGs are refused.
   min_png_dpi: 200
+  # Targets the report checks the results against and states as met or not (issues 9 and 16).
+  targets:
+    # replay MAPE at least this far (%) below the duration x payload regression's
+    replay_below_regression_pct: 20.0
+    # planning MAPE at most this factor x the condition-mean floor (leave-one-out), per payload
+    planning_floor_factor: 1.0
+    # every cruise (payload, speed) bin and every hover bin: median model power within +-this %
+    power_shape_pct: 3.0
+    # DJI's published M100 flight times: predicted within +-this % in every case
+    manufacturer_pct: 10.0
+    # |correlation| of two fitted parameters above which the fit table lists the pair
+    strong_correlation: 0.8
 
 # Experiment 1: held-out validation on the DJI Matrice 100 route flights (Choi 2026 Table 2,
 # Figure 1). Method and evidence: sim/experiments/exp1/README.md.

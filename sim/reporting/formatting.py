@@ -113,6 +113,45 @@ def span(low: Any, high: Any, unit: str = "", decimals: int = 1) -> str:
     return f"{text}\u00a0{unit}" if unit else text
 
 
+@dataclass(frozen=True)
+class Change:
+    """A signed change in words: ``verb`` ("raises" / "lowers" / "changes") and the unsigned
+    ``amount`` ("3.4 %", "3.4–38.5 %", or, when the signs differ, "−3.4 to +38.5 %")."""
+
+    verb: str
+    amount: str
+
+    def __str__(self) -> str:
+        return f"{self.verb} by {self.amount}"
+
+
+def change_by(
+    low: Any,
+    high: Any = None,
+    *,
+    decimals: int = 1,
+    unit: str = "%",
+    verbs: tuple[str, str, str] = ("raises", "lowers", "changes"),
+) -> Change:
+    """Sign-aware wording of a change (or of a range of changes ``low``..``high``): a negative
+    change is "lowers by 3.4 %", never "raises by −3.4 %"; a range across zero "changes by
+    −3.4 to +38.5 %". ``verbs``: the words for up, down and mixed. A missing value gives the
+    mixed verb and the missing-value dash."""
+    lo = _as_float(low)
+    hi = lo if high is None else _as_float(high)
+    up, down, mixed = verbs
+    suffix = f"\u00a0{unit}" if unit else ""
+    if lo is None or hi is None:
+        return Change(mixed, MISSING)
+    lo, hi = min(lo, hi), max(lo, hi)
+    if lo >= 0.0 or hi <= 0.0:
+        verb = up if hi > 0.0 else down if lo < 0.0 else mixed
+        a, b = sorted((abs(lo), abs(hi)))
+        ta, tb = num(a, decimals), num(b, decimals)
+        return Change(verb, (ta if ta == tb else f"{ta}–{tb}") + suffix)
+    return Change(mixed, f"{num(lo, decimals)} to {num(hi, decimals, signed=True)}{suffix}")
+
+
 def join_words(items: Iterable[str], conjunction: str = "and") -> str:
     """``["a", "b", "c"] -> "a, b and c"``."""
     words = [str(w) for w in items]
@@ -188,6 +227,10 @@ class Table:
     rows: Sequence[Mapping[str, Any]]
     notes: str = ""
     number: int = 0
+    #: extra CSS classes of the table's wrapper: ``small`` (smaller type, for wide tables)
+    css_class: str = ""
+    #: lines printed under the notes, each on its own line in monospace (full hashes etc.)
+    mono_notes: Sequence[str] = ()
     kind: str = field(default="table", init=False)
 
     #: Tables with at most this many columns are set at their natural width, not the text width.
@@ -248,5 +291,6 @@ FILTERS: dict[str, Callable[..., str]] = {
     "pct": pct,
     "qty": qty,
     "join_words": join_words,
+    "change_by": change_by,
 }
 """Jinja2 filters registered by the renderer (``{{ x | num(2) }}`` etc.)."""

@@ -81,6 +81,18 @@ class Section:
         return {name: str(path) for name, path in paths.items()}
 
 
+#: Kinds of numbered items the paper has (its Tables 1-4, Figures 1-3, Eqs. 1-9).
+PAPER_ITEM_KINDS = ("Table", "Tables", "Figure", "Figures", "Eq.", "Eqs.")
+
+
+def paper_ref(kind: str, number: int | str, *, cap: bool = False) -> str:
+    """``"the paper's Table 2"`` (``cap``: ``"The paper's ..."``): a table, figure or equation of
+    Choi (2026), worded so that it cannot be mistaken for one of ours (:meth:`Numbering.ref`)."""
+    if kind not in PAPER_ITEM_KINDS:
+        raise RegistryError(f"paper_ref: kind must be one of {PAPER_ITEM_KINDS}, got {kind!r}")
+    return f"{'The' if cap else 'the'} paper's {kind}\u00a0{number}"
+
+
 def figure_inputs(name: str, stem: str) -> dict[str, str]:
     """Inputs of a figure saved as ``<stem>.svg`` and ``<stem>.png`` (names ``<name>.svg|png``)."""
     return {f"{name}.svg": f"{stem}.svg", f"{name}.png": f"{stem}.png"}
@@ -105,13 +117,21 @@ class Numbering:
         item.number = len(target)
         self.labels[item.label] = item
 
-    def ref(self, label: str) -> str:
-        """``"Figure 2"`` / ``"Table 1"`` for a registered label; raises for an unknown one."""
+    def ref(self, label: str, *, cap: bool = False) -> str:
+        """``"our Figure 2"`` / ``"our Table 1"`` (``cap``: ``"Our ..."``, to open a sentence)
+        for a registered label; raises for an unknown one. Our numbers collide with the paper's
+        (its Tables 2-4, Figures 1-3), so every reference says whose it is: ours through this
+        function, the paper's through :func:`paper_ref`."""
         try:
             item = self.labels[label]
         except KeyError as exc:
             raise RegistryError(f"reference to unknown figure/table label {label!r}") from exc
-        return f"{'Figure' if isinstance(item, Figure) else 'Table'} {item.number}"
+        kind = "Figure" if isinstance(item, Figure) else "Table"
+        return f"{'Our' if cap else 'our'} {kind}\u00a0{item.number}"
+
+    def ref_cap(self, label: str) -> str:
+        """:meth:`ref` capitalised (``"Our Table 9"``), for the start of a sentence."""
+        return self.ref(label, cap=True)
 
 
 @dataclass
@@ -167,17 +187,32 @@ class BuildContext:
         columns: Iterable[Column],
         rows: Iterable[Mapping[str, Any]],
         notes: str = "",
+        *,
+        css_class: str = "",
+        mono_notes: Iterable[str] = (),
     ) -> Table:
-        """A numbered table; cells are formatted by the columns' formatters."""
+        """A numbered table; cells are formatted by the columns' formatters. ``css_class``:
+        ``"small"`` for a wide table (smaller type); ``mono_notes``: monospace lines under the
+        notes (e.g. full hashes shown truncated in the cells)."""
         tab = Table(
-            label=label, caption=caption, columns=list(columns), rows=list(rows), notes=notes
+            label=label,
+            caption=caption,
+            columns=list(columns),
+            rows=list(rows),
+            notes=notes,
+            css_class=css_class,
+            mono_notes=tuple(mono_notes),
         )
         self.numbering.add(tab)
         return tab
 
-    def ref(self, label: str) -> str:
-        """``"Table 2"`` for a figure or table created earlier (for captions and sentences)."""
-        return self.numbering.ref(label)
+    def ref(self, label: str, *, cap: bool = False) -> str:
+        """``"our Table 2"`` for a figure or table created earlier (for captions and sentences)."""
+        return self.numbering.ref(label, cap=cap)
+
+    def paper_ref(self, kind: str, number: int | str, *, cap: bool = False) -> str:
+        """``"the paper's Table 2"`` (:func:`paper_ref`)."""
+        return paper_ref(kind, number, cap=cap)
 
     def set_meta(self, key: str, value: Any) -> None:
         """Document-level metadata shown in the title block (e.g. ``git``, ``generated_utc``)."""

@@ -27,6 +27,7 @@ from sim.reporting.registry import (
     RegistryError,
     Section,
     discover_sections,
+    paper_ref,
     resolve_inputs,
 )
 
@@ -181,6 +182,8 @@ def render_html(
         "settings": settings,
         "medium": medium,
         "ref": numbering.ref,
+        "Ref": numbering.ref_cap,
+        "paper_ref": paper_ref,
         "cite": bib.cite,
         "bibliography": bib,
         "figures": numbering.figures,

@@ -853,6 +853,7 @@ properties:
     - abstract_intro
     - margin_mm
     - min_png_dpi
+    - targets
     properties:
       title:
         type: string
@@ -879,6 +880,39 @@ properties:
         type: number
         exclusiveMinimum: 0
         description: Minimum PNG resolution at printed width.
+      targets:
+        type: object
+        additionalProperties: false
+        required:
+        - replay_below_regression_pct
+        - planning_floor_factor
+        - power_shape_pct
+        - manufacturer_pct
+        - strong_correlation
+        properties:
+          replay_below_regression_pct:
+            type: number
+            minimum: 0
+            exclusiveMaximum: 100
+            description: Target of Experiment 1's replay mode, percent below the MAPE of the duration x payload regression on the same flights (issue 16).
+          planning_floor_factor:
+            type: number
+            exclusiveMinimum: 0
+            description: Target of Experiment 1's planning mode, MAPE at most this factor times the condition-mean (leave-one-out) floor per payload (issue 16).
+          power_shape_pct:
+            type: number
+            exclusiveMinimum: 0
+            description: Target of the power shape, every cruise and hover bin's median model power within +-this percent of the measured (issue 9).
+          manufacturer_pct:
+            type: number
+            exclusiveMinimum: 0
+            description: Target of the manufacturer check, DJI's published M100 flight times predicted within +-this percent in every case.
+          strong_correlation:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: Absolute correlation of two fitted parameters above which the fit table lists the pair.
+        description: Targets the report checks the results against (each stated as met or not, with the numbers).
     description: The report (rule report).
 $defs:
   exp_mission:

@@ -213,6 +213,7 @@ def _floor_tables(ctx: BuildContext, floor: dict[str, Any]) -> dict[str, Any]:
             Column("max", "Max APE", "%", fixed(1)),
         ],
         floor_rows,
+        css_class="small",
         notes="APE: absolute percentage error of one flight. Groups with a single flight cannot "
         "be predicted and are left out; the primary and secondary groupings also leave out the "
         "flights whose log misses the take-off or the landing.",
