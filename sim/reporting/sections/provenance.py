@@ -9,6 +9,7 @@ from sim.reporting.provenance import collect_provenance
 from sim.reporting.registry import BuildContext, Section
 
 MAX_LISTED_CHANGES = 15  # modified files listed by name; the rest are counted
+HASH_SHOWN = 12  # leading hex digits of a hash shown in a table cell; the full value is noted
 REPORT_RULE = "report"  # workflow/rules/report.smk
 
 
@@ -33,8 +34,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         [
             Column("name", "File", numeric=False, css_class="code"),
             Column("size_mb", "Size", "MB", fixed(2)),
-            Column("md5", "MD5", numeric=False, css_class="hash"),
-            Column("sha256", "SHA-256", numeric=False, css_class="hash"),
+            Column("md5", "MD5", numeric=False, fmt=short_hash, css_class="hash"),
+            Column("sha256", "SHA-256", numeric=False, fmt=short_hash, css_class="hash"),
         ],
         [
             {
@@ -44,6 +45,13 @@ def build(ctx: BuildContext) -> dict[str, Any]:
                 "sha256": f["sha256"] or "–",
             }
             for f in files
+        ],
+        notes="Hashes are shortened in the table; the full values:",
+        mono_notes=[
+            f"{f['name']} {algo}: {f[key]}"
+            for f in files
+            for algo, key in (("MD5", "md5"), ("SHA-256", "sha256"))
+            if f[key]
         ],
     )
     # the report's own benchmark file is from its previous run (this one is still going)
@@ -106,6 +114,13 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "packages_table": packages_table,
         "total_wall_s": sum(b["wall_s"] for b in prov["benchmarks"]),
     }
+
+
+def short_hash(value: Any) -> str:
+    """The first :data:`HASH_SHOWN` hex digits of a hash and an ellipsis (the cell must not wrap
+    mid-string; the full value is printed under the table)."""
+    text = str(value)
+    return text if len(text) <= HASH_SHOWN else text[:HASH_SHOWN] + "…"
 
 
 def _per_rule(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
