@@ -39,8 +39,26 @@ PEER_NAMES = {
     "dandrea2014": "D'Andrea 2014",
     "kirschstein2020": "Kirschstein 2020",
 }
+#: Parameter sets of Experiments 2-3 (``parameter_set`` column): the paper's parameters, and the
+#: M100-learned efficiencies transferred to each platform (rule transfer_platforms).
+PARAMETER_SETS: tuple[str, ...] = ("paper", "realistic")
+SET_NAMES = {"paper": "paper set", "realistic": "realistic set"}
+SET_WORDS = {
+    "paper": "the paper's parameters",
+    "realistic": "the M100-learned efficiencies transferred to the platform",
+}
 _WIND_WORDS = {"head": "headwind", "tail": "tailwind", "cross": "crosswind"}
 _CLIMATE_WORDS = {"cold_dry": "cold-dry", "hot_humid": "hot-humid"}
+
+
+def parameter_sets(df: pd.DataFrame, source: str | Path) -> list[str]:
+    """The parameter sets present in ``df`` (``parameter_set`` column), in report order; raises
+    naming ``source`` on a set the report does not know."""
+    present = list(dict.fromkeys(df["parameter_set"].astype(str)))
+    unknown = [s for s in present if s not in PARAMETER_SETS]
+    if unknown:
+        raise ReportInputError(f"{source}: unknown parameter set(s) {unknown}")
+    return [s for s in PARAMETER_SETS if s in present]
 
 
 def results_path(config: Mapping[str, Any], rel: str) -> str:
