@@ -14,21 +14,44 @@ from typing import Any
 import pandas as pd
 
 from sim.models.paper import PAPER_RHO
-from sim.reporting.formatting import MISSING, Column, fixed, join_words, num
+from sim.reporting.formatting import MISSING, Column, fixed, join_words, num, span
 from sim.reporting.inputs import ReportInputError
 from sim.reporting.registry import BuildContext, Section
 from sim.reporting.sections._common import (
     PAPER_VALUES,
+    SET_NAMES,
     outside_range,
     paper_range,
+    parameter_sets,
     platform_name,
     read_paper_values,
     results_path,
     scenario_name,
 )
+from sim.reporting.sections._exp1_parts import cruise_share
 
-T4_COLUMNS = ("platform", "payload_kg", "model", "v_opt_ms", "e_min_wh", "interior")
-T3_COLUMNS = ("platform", "payload_kg", "scenario", "model", "energy_wh", "change_pct")
+T4_COLUMNS = (
+    "platform",
+    "parameter_set",
+    "payload_kg",
+    "model",
+    "v_opt_ms",
+    "e_min_wh",
+    "interior",
+)
+T3_COLUMNS = (
+    "platform",
+    "payload_kg",
+    "scenario",
+    "model",
+    "parameter_set",
+    "energy_wh",
+    "change_pct",
+)
+#: The equations are evaluated with the paper's parameters only (``model == paper`` rows carry
+#: ``parameter_set == paper``).
+EQ_SET = "paper"
+EQ_GROUP = "Eqs. (3)–(9), cruise only"
 DENSITY_COLUMNS = ("scenario", "temperature_c", "relative_humidity_pct", "rho_kgm3", "change_pct")
 PEER_COLUMNS = ("model", "kind", "n", "mape_all_pct")
 #: An optimum counts as the paper's when it is within half the speed grid step (1 m/s, Choi 2026
@@ -43,6 +66,7 @@ def _inputs(config: Mapping[str, Any]) -> dict[str, str]:
         "table3": results_path(config, "exp3/table3.csv"),
         "densities": results_path(config, "exp3/densities.csv"),
         "peers": results_path(config, "exp1/peer_models.csv"),
+        "flights": results_path(config, "exp1/validation_by_flight.csv"),
         "paper": PAPER_VALUES,
     }
 
@@ -66,47 +90,64 @@ def _edge(row: pd.Series | None) -> str:
 
 
 def _table3_rows(
-    ctx: BuildContext, t3: pd.DataFrame, paper: dict[str, Any], src3: str
+    ctx: BuildContext, t3: pd.DataFrame, paper: dict[str, Any], src3: str, sets: list[str]
 ) -> dict[str, Any]:
-    """Table 3 at the paper's payloads: baseline energy and the 5 m/s headwind penalty."""
+    """The paper's Table 3 scenarios at its payloads: the equations, the paper, the simulator
+    under each parameter set (energy at the set's calm-air optimum and change)."""
     rows3 = []
     for plat in list(dict.fromkeys(t3["platform"].astype(str))):
         sub = t3[t3["platform"].astype(str) == plat]
         for scen in [s for s in paper["table3"] if s in set(sub["scenario"].astype(str))]:
             pv = paper["table3"][scen].get(plat)
-            eq = _one(sub, src3, scenario=scen, model="paper")
-            sim = _one(sub, src3, scenario=scen, model="sim")
-            rows3.append(
-                {
-                    "platform": platform_name(plat),
-                    "payload": float(sub["payload_kg"].iloc[0]),
-                    "scenario": scenario_name(scen),
-                    "eq_e": eq["energy_wh"] if eq is not None else float("nan"),
-                    "eq_c": eq["change_pct"] if eq is not None else float("nan"),
-                    "paper_e": paper_range(*pv["energy_wh"]) if pv else MISSING,
-                    "paper_c": paper_range(*pv["change_pct"]) if pv else MISSING,
-                    "sim_e": sim["energy_wh"] if sim is not None else float("nan"),
-                    "sim_c": sim["change_pct"] if sim is not None else float("nan"),
-                }
-            )
+            eq = _one(sub, src3, scenario=scen, model="paper", parameter_set=EQ_SET)
+            row = {
+                "platform": platform_name(plat),
+                "payload": float(sub["payload_kg"].iloc[0]),
+                "scenario": scenario_name(scen),
+                "eq_e": eq["energy_wh"] if eq is not None else float("nan"),
+                "eq_c": eq["change_pct"] if eq is not None else float("nan"),
+                "paper_e": paper_range(*pv["energy_wh"]) if pv else MISSING,
+                "paper_c": paper_range(*pv["change_pct"]) if pv else MISSING,
+            }
+            for ps in sets:
+                sim = _one(sub, src3, scenario=scen, model="sim", parameter_set=ps)
+                row[f"sim_e_{ps}"] = sim["energy_wh"] if sim is not None else float("nan")
+                row[f"sim_c_{ps}"] = sim["change_pct"] if sim is not None else float("nan")
+            rows3.append(row)
+    for i, r in enumerate(rows3):
+        r["_plat"] = r["platform"]
+        if i and rows3[i - 1]["_plat"] == r["_plat"]:
+            r["platform"] = ""
     signed = lambda v: num(v, 1, signed=True)  # noqa: E731
+    energy = lambda v: num(v, 0 if abs(float(v)) >= 100 else 1) if pd.notna(v) else MISSING  # noqa: E731
     table3 = ctx.table(
         "tab:eq-table3",
-        "Energy of the 5 km mission at the baseline-optimal speed and its change from the baseline "
-        "in each scenario of the paper's Table 3: Eqs. (3)–(9) as written (with the scenario's "
-        "air density and wind), the paper's values and our simulator.",
+        "Energy of the 5 km mission at the calm-air optimal speed and its change from the "
+        f"baseline in each scenario of {ctx.paper_ref('Table', 3)}: Eqs. (3)–(9) as written "
+        "(cruise only, with the scenario's air density and, as our extension, its wind), the "
+        "paper's values and our simulator under each parameter set (whole mission).",
         [
-            Column("platform", "Platform", numeric=False),
+            Column("platform", "Platform", numeric=False, css_class="nowrap"),
             Column("scenario", "Scenario", numeric=False),
-            Column("eq_e", "E", "Wh", fixed(1), group="Eqs. (3)–(9)"),
-            Column("eq_c", "Δ", "%", signed, group="Eqs. (3)–(9)"),
-            Column("paper_e", "E", "Wh", group="Paper, Table 3"),
-            Column("paper_c", "Δ", "%", group="Paper, Table 3"),
-            Column("sim_e", "E", "Wh", fixed(1), group="Simulator"),
-            Column("sim_c", "Δ", "%", signed, group="Simulator"),
+            Column("eq_e", "E", "Wh", energy, group=EQ_GROUP),
+            Column("eq_c", "Δ", "%", signed, group=EQ_GROUP),
+            Column("paper_e", "E", "Wh", group=ctx.paper_ref("Table", 3, cap=True)),
+            Column("paper_c", "Δ", "%", group=ctx.paper_ref("Table", 3, cap=True)),
+            *(
+                col
+                for ps in sets
+                for col in (
+                    Column(f"sim_e_{ps}", "E", "Wh", energy, group=f"Simulator, {SET_NAMES[ps]}"),
+                    Column(f"sim_c_{ps}", "Δ", "%", signed, group=f"Simulator, {SET_NAMES[ps]}"),
+                )
+            ),
         ],
         rows3,
-        notes=f"Payloads as in the paper's Table 3 ({paper.get('table3_ref', '')}).",
+        css_class="small",
+        notes=f"Payloads as in {ctx.paper_ref('Table', 3)}. "
+        "The paper's Eqs. (3)–(9) have no wind term: the equations' wind cases are ours, "
+        "E = P(v_air) d / v_ground with the airspeed v_air of the scenario. – : no optimum "
+        "(too few speeds of the grid can be flown in the scenario; Experiment 3).",
     )
 
     return {"signed": signed, "table3": table3}
@@ -124,6 +165,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     )
     src4, src3 = str(ctx.path("table4")), str(ctx.path("table3"))
 
+    sets = parameter_sets(t4, src4)
     # --- Table 4: optimum per platform and payload ------------------------------------------
     rows4 = []
     platforms = list(dict.fromkeys(t4["platform"].astype(str)))
@@ -131,44 +173,59 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         pv = paper["table4"].get(plat)
         sub = t4[t4["platform"].astype(str) == plat]
         for payload in sorted(sub["payload_kg"].unique()):
-            eq = _one(sub, src4, payload_kg=payload, model="paper")
-            sim = _one(sub, src4, payload_kg=payload, model="sim")
-            rows4.append(
-                {
-                    "platform": platform_name(plat),
-                    "payload": payload,
-                    "eq_v": _edge(eq),
-                    "eq_e": eq["e_min_wh"] if eq is not None else float("nan"),
-                    "paper_v": num(pv["v_opt_ms"], 0) if pv else MISSING,
-                    "paper_e": paper_range(*pv["e_min_wh"]) if pv else MISSING,
-                    "sim_v": _edge(sim),
-                    "sim_e": sim["e_min_wh"] if sim is not None else float("nan"),
-                    "_eq": eq,
-                    "_pv": pv,
-                }
-            )
+            eq = _one(sub, src4, payload_kg=payload, model="paper", parameter_set=EQ_SET)
+            row = {
+                "platform": platform_name(plat) if not rows4 or rows4[-1]["_plat"] != plat else "",
+                "_plat": plat,
+                "payload": payload,
+                "eq_v": _edge(eq),
+                "eq_e": eq["e_min_wh"] if eq is not None else float("nan"),
+                "paper_v": num(pv["v_opt_ms"], 0) if pv else MISSING,
+                "paper_e": paper_range(*pv["e_min_wh"]) if pv else MISSING,
+                "_eq": eq,
+                "_pv": pv,
+            }
+            for ps in sets:
+                sim = _one(sub, src4, payload_kg=payload, model="sim", parameter_set=ps)
+                row[f"sim_v_{ps}"] = _edge(sim)
+                row[f"sim_e_{ps}"] = sim["e_min_wh"] if sim is not None else float("nan")
+            rows4.append(row)
+    energy = lambda v: num(v, 0 if abs(float(v)) >= 100 else 1) if pd.notna(v) else MISSING  # noqa: E731
     table4 = ctx.table(
         "tab:eq-table4",
-        "Optimal cruise speed and the energy of a 5 km mission at it (calm, 25 °C): Choi's "
-        "Eqs. (3)–(9) as written, the values the paper reports for them (its Table 4, one speed "
-        "and one energy range per platform over its payloads) and our simulator.",
+        "Optimal cruise speed on the speed grid and the energy of a 5 km mission at it (calm, "
+        "25 °C): Choi's Eqs. (3)–(9) as written (cruise only, the paper's parameters), the "
+        f"values the paper reports ({ctx.paper_ref('Table', 4)}: one speed and one energy "
+        "range per platform over its payloads) and our simulator (whole mission) under each "
+        "parameter set.",
         [
-            Column("platform", "Platform", numeric=False),
+            Column("platform", "Platform", numeric=False, css_class="nowrap"),
             Column("payload", "Payload", "kg", fixed(1)),
-            Column("eq_v", "Speed", "m/s", group="Eqs. (3)–(9)"),
-            Column("eq_e", "Energy", "Wh", fixed(1), group="Eqs. (3)–(9)"),
-            Column("paper_v", "Speed", "m/s", group="Paper, Table 4"),
-            Column("paper_e", "Energy", "Wh", group="Paper, Table 4"),
-            Column("sim_v", "Speed", "m/s", group="Simulator"),
-            Column("sim_e", "Energy", "Wh", fixed(1), group="Simulator"),
+            Column("eq_v", "Speed", "m/s", group=EQ_GROUP),
+            Column("eq_e", "Energy", "Wh", energy, group=EQ_GROUP),
+            Column("paper_v", "Speed", "m/s", group=ctx.paper_ref("Table", 4, cap=True)),
+            Column("paper_e", "Energy", "Wh", group=ctx.paper_ref("Table", 4, cap=True)),
+            *(
+                col
+                for ps in sets
+                for col in (
+                    Column(f"sim_v_{ps}", "Speed", "m/s", group=f"Simulator, {SET_NAMES[ps]}"),
+                    Column(
+                        f"sim_e_{ps}", "Energy", "Wh", energy, group=f"Simulator, {SET_NAMES[ps]}"
+                    ),
+                )
+            ),
         ],
         rows4,
-        notes="* : no interior minimum on the speed grid; the value is the grid edge.",
+        css_class="small",
+        notes="* : no interior minimum on the speed grid; the value is the grid edge "
+        "(Experiment 2 extends the range). The equations' energy is that of cruise "
+        "alone; the simulator's includes take-off, climb, descent and landing.",
     )
     # per-platform summary sentences: do the equations reproduce the paper's numbers?
     eq_claims = []
     for plat in platforms:
-        rs = [r for r in rows4 if r["platform"] == platform_name(plat) and r["_eq"] is not None]
+        rs = [r for r in rows4 if r["_plat"] == plat and r["_eq"] is not None]
         pv = paper["table4"].get(plat)
         if not rs or not pv:
             continue
@@ -178,6 +235,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         eq_claims.append(
             {
                 "platform": platform_name(plat),
+                "v_text": span(min(vs), max(vs), decimals=1),
+                "e_text": span(min(es), max(es), decimals=1),
                 "v_lo": min(vs),
                 "v_hi": max(vs),
                 "paper_v": pv["v_opt_ms"],
@@ -191,7 +250,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
             }
         )
 
-    _r = _table3_rows(ctx, t3, paper, src3)
+    _r = _table3_rows(ctx, t3, paper, src3, parameter_sets(t3, src3))
     signed = _r["signed"]
     table3 = _r["table3"]
     # --- real data (M100) ----------------------------------------------------------------
@@ -207,6 +266,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "floor": mape("floor"),
         "n": int(peers.loc[kinds == "paper", "n"].iloc[0]) if (kinds == "paper").any() else 0,
         "paper_claim_hi": max(v["mape_pct"] for v in paper["table2"].values()),
+        "share": cruise_share(ctx.csv("flights", ("energy_real_wh", "real_cruise_wh"), min_rows=1)),
     }
 
     # --- air density -------------------------------------------------------------------
@@ -272,10 +332,10 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "max_dev": max(abs(float(r["ours"]) - float(r["paper"])) for r in drows),
     }
     ctx.summarise(
-        "Evaluated as written, the paper's Eqs. (3)–(9) give optimal speeds of "
+        "Evaluated as written with the paper's parameters, its Eqs. (3)–(9) give optimal "
+        "speeds of "
         + join_words(
-            f"{num(c['v_lo'], 1)}–{num(c['v_hi'], 1)} m/s for the {c['platform']} "
-            f"(paper: {num(c['paper_v'], 0)} m/s)"
+            f"{c['v_text']} m/s for the {c['platform']} (paper: {num(c['paper_v'], 0)} m/s)"
             for c in eq_claims
         )
         + "."
