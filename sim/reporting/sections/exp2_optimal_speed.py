@@ -292,8 +292,8 @@ def _extended_table(ctx: BuildContext, series: list, grid_max: float) -> Any:
         f"Optimal cruise speed on the paper's grid (up to {num(grid_max, 0)} m/s), over every "
         "closed-loop speed flown, and on the range extended to the maximum level-flight speed.",
         [
-            Column("platform", "Platform, payload", numeric=False, css_class="nowrap"),
-            Column("model", "Model", numeric=False, css_class="nowrap"),
+            Column("platform", "Platform, payload", numeric=False),
+            Column("model", "Model", numeric=False),
             Column("grid", "Grid", "m/s"),
             Column("cl", "Optimum", "m/s", group="Closed loop"),
             Column("cl_max", "Flown to", "m/s", fixed(0), group="Closed loop"),
@@ -301,7 +301,7 @@ def _extended_table(ctx: BuildContext, series: list, grid_max: float) -> Any:
             Column("band", "Band", "m/s", group="Quasi-steady, extended"),
             Column("e_ext", "Energy", "Wh", energy, group="Quasi-steady, extended"),
             Column("v_max", "Speed", "m/s", fixed(1), group="Max. level speed"),
-            Column("limit", "Limit", numeric=False, css_class="nowrap", group="Max. level speed"),
+            Column("limit", "Limit", numeric=False, group="Max. level speed"),
         ],
         rows,
         css_class="small",
