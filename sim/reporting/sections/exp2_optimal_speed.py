@@ -448,8 +448,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
             f"with the paper's parameters our simulator puts the optimal cruise speed at "
             f"{sim_p['v']} m/s on the paper's {num(grid_min, 0)}–{num(grid_max, 0)} m/s grid "
             f"({_relation(sim_p['v_lo'], sim_p['v_hi'], *paper_v)} the paper's "
-            f"{span(*paper_v, decimals=0)} m/s; {plural(sim_p['n_edge'], 'case')} of "
-            f"{integer(sim_p['n'])} at the grid's edge) and at {sim_p['v_ext']} m/s on the "
+            f"{span(*paper_v, decimals=0)} m/s; {integer(sim_p['n_edge'])} of "
+            f"{plural(sim_p['n'], 'case')} at the grid's edge) and at {sim_p['v_ext']} m/s on the "
             "range extended to the maximum level speed"
         )
     if sim_r["n"]:

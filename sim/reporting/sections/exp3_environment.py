@@ -609,15 +609,19 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     phrases = []
     for ps in sets:
         h = summary.get(f"sim_{ps}", {}).get("head")
-        if h is not None:
+        if h is not None and h.amount != MISSING:
             obj = "the simulated mission energy" if not phrases else "it"
             phrases.append(f"{h.verb} {obj} by {h.amount} with {set_words[ps]}")
     best = primary["best"]
+    head = (
+        "A 5 m/s headwind at the calm-air optimal speed " + join_words(phrases) + " across "
+        "platforms; the"
+        if phrases
+        else "The"
+    )
     ctx.summarise(
-        "A 5 m/s headwind at the calm-air optimal speed "
-        + join_words(phrases)
-        + " across platforms; the simulated change (paper set) lies within the paper's "
-        f"published range in {primary['n_in']} of {primary['n_compared']} platform–scenario cases"
+        head + " simulated change (paper set) lies within the paper's published range in "
+        f"{primary['n_in']} of {primary['n_compared']} platform–scenario cases"
         + (
             f", and re-optimising the speed for the scenario saves up to "
             f"{num(primary['best_saving'], 1)} % "
