@@ -8,19 +8,20 @@ import pandas as pd
 from sim.experiments.exp23.aggregate import concat_batches
 from sim.experiments.exp23.exp2 import extended_table, model_form_table, per_set
 from sim.io import log_to_file, write_csv_atomic
+from sim.tables import read_table, write_table
 from sim.vehicle.spec import add_platform_dir
 
 
 def main(smk) -> None:
     """Write the extended-range optimum per case and model."""
     log_to_file(smk.log[0])
-    sim = concat_batches([pd.read_csv(p, keep_default_na=True) for p in smk.input.batches])
+    sim = concat_batches([read_table(p, "exp23_points") for p in smk.input.batches])
     add_platform_dir(smk.params.realistic["dir"])
     table = per_set(
         sim, smk.params.cfg, smk.params.realistic["variant"],
         lambda sub, c, with_paper: {"t": extended_table(sub, c)},
     )["t"]  # fmt: skip
-    write_csv_atomic(table, smk.output.extended)
+    write_table(table, smk.output.extended, "exp2_extended")
     if "realistic" in smk.params.cfg["parameter_sets"]:
         form = model_form_table(sim, smk.params.cfg, smk.params.variants)
     else:
