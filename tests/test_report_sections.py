@@ -196,21 +196,22 @@ def test_paper_n_read_from_the_flight_kinds(tree: tuple[Path, Path]) -> None:
     assert "No count of the data set by flight kind reproduces" in _text(_render(root, templates))
 
 
-def test_equations_labelled_cruise_only_and_fair_version_when_available(
-    tree: tuple[Path, Path],
-) -> None:
+def test_equations_labelled_cruise_only_with_the_fair_version(tree: tuple[Path, Path]) -> None:
     root, templates = tree
+    p, peers = _csv(root, "exp1/peer_models.csv")
+    fair = peers.loc[peers["kind"] == "paper + simulated non-cruise", "mape_all_pct"]
+    cruise = peers.loc[peers["kind"] == "paper vs measured cruise", "mape_all_pct"]
+    assert len(fair) == 1 and len(cruise) == 1, "the fixture has the equations' fair rows"
     text = _text(_render(root, templates))
     assert text.count("cruise only") >= 4
-    assert "needs the equations' energy per flight" in text
-    p, v = _csv(root, "exp1/validation_by_flight.csv")
-    eq = 0.3 * v["energy_real_wh"]  # a stand-in per-flight equation energy
-    v["paper_eq_wh"] = eq
-    v.to_csv(p, index=False)
-    fair = eq + v["energy_sim_wh"] - v["sim_cruise_wh"]
-    expected = 100 * np.mean(np.abs(fair - v["energy_real_wh"]) / v["energy_real_wh"])
+    assert f"its MAPE against whole flights is {f.num(fair.iloc[0], 1)} %" in text
+    assert "against the measured cruise energy alone the equations miss by " in text
+    assert f.num(cruise.iloc[0], 1) in text
+    peers[~peers["kind"].isin(["paper + simulated non-cruise", "paper vs measured cruise"])].to_csv(
+        p, index=False
+    )
     text = _text(_render(root, templates))
-    assert f"its MAPE is {f.num(expected, 1)} % on {len(v)} flights" in text
+    assert "is not in this run's peer table" in text
 
 
 def test_optimal_speed_tables_name_the_parameter_set(built: dict[str, Any]) -> None:
@@ -230,7 +231,13 @@ def test_optimal_speed_tables_name_the_parameter_set(built: dict[str, Any]) -> N
 
 def test_footnote_markers_explained_only_when_used(built: dict[str, Any]) -> None:
     html = built["html"]
-    for label in ("tab:exp2-extended", "tab:exp2-table4", "tab:exp3-table3"):
+    for label in (
+        "tab:exp2-extended",
+        "tab:exp2-table4",
+        "tab:exp3-table3",
+        "tab:exp3-planner",
+        "tab:eq-table4",
+    ):
         tab = html[html.index(f'id="{label}"') :]
         tab = tab[: tab.index("</div>")]
         cells = " ".join(_cells(tab))

@@ -94,6 +94,18 @@ def _verdict(holds: Mapping[str, bool | None]) -> str:
     return f"holds under the {join_words(yes)} set only"
 
 
+def _equations_verdict(eq_mape: float, eq_fair: float, threshold: float) -> str:
+    """The validation verdict for Eqs. (3)-(9): as the paper compares them (cruise energy with
+    whole flights) and, when available, with the simulated non-cruise energy added."""
+    if np.isfinite(eq_fair):
+        return (
+            "; Eqs. (3)–(9) "
+            + ("meet it" if eq_fair < threshold else "miss it")
+            + " once the non-cruise energy they lack is added"
+        )
+    return "; not for Eqs. (3)–(9), which give cruise energy only" if eq_mape >= threshold else ""
+
+
 def _quote(q: Mapping[str, Any]) -> str:
     return f"“{q['quote']}” ({q['where']})"
 
@@ -301,6 +313,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     threshold = float(quotes["validation"]["values"]["mape_pct"])
     mape_rep, mape_plan = float(overall["mape_pct"].iloc[0]), float(plan["mape_pct"].iloc[0])
     eq_mape = _mape(peers, "paper")
+    eq_fair = _mape(peers, "paper + simulated non-cruise")
     paper_mapes = [float(v["mape_pct"]) for v in paper["table2"].values()]
     paper_ps = [float(v["p_value"]) for v in paper["table2"].values()]
     tested = pd.concat([t2.assign(mode="replay"), t2p])
@@ -334,7 +347,12 @@ def build(ctx: BuildContext) -> dict[str, Any]:
             "paper": f"MAPE {span(min(paper_mapes), max(paper_mapes), decimals=2)} %",
             "cells": {
                 "paper": f"Eqs. (3)–(9), M100 values: {num(eq_mape, 1)} % (cruise only, against "
-                "whole flights)",
+                "whole flights)"
+                + (
+                    f"; {num(eq_fair, 1)} % with the simulated non-cruise energy added"
+                    if np.isfinite(eq_fair)
+                    else ""
+                ),
                 "realistic": f"calibrated model: plan {num(mape_plan, 2)} %, replay "
                 f"{num(mape_rep, 2)} %",
             },
@@ -343,11 +361,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
                 if mape_plan < threshold and mape_rep < threshold
                 else "does not hold for the calibrated model"
             )
-            + (
-                "; not for Eqs. (3)–(9), which give cruise energy only"
-                if eq_mape >= threshold
-                else "; also for Eqs. (3)–(9)"
-            ),
+            + _equations_verdict(eq_mape, eq_fair, threshold),
         },
         {
             "claim": _quote(quotes["statistics"]),

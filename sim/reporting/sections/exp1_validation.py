@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from sim.analysis.stats import mape
 from sim.models.peers import peer_notes
 from sim.reporting.formatting import Column, fixed, integer, join_words, num, pct, plural
 from sim.reporting.inputs import ReportInputError
@@ -69,9 +68,14 @@ SHAPE_COLUMNS = (
 VARIANT_COLUMNS = ("variant", "fit_figure_of_merit", "fit_power_rms_pct", "fit_at_bound")
 SENSITIVITY_COLUMNS = ("analysis", "value", "payload", "n", "mape_pct", "mean_error_pct")
 SUMMARY_COLUMNS = ("flight", "kind", "payload_g")
-#: Per-flight energy of Eqs. (3)-(9) in validation_by_flight.csv, when Experiment 1 writes it:
-#: with it the section adds the fair comparison (equations' cruise + simulated non-cruise).
-PAPER_EQ_COLUMN = "paper_eq_wh"
+#: Rows of Choi's Eqs. (3)-(9) in peer_models.csv (``kind``): as the paper uses them (cruise
+#: energy against whole flights), with the replay's simulated non-cruise energy added (the fair
+#: comparison with whole flights), and against the measured cruise energy alone.
+EQ_KINDS = {
+    "paper": "cruise only, against whole flights",
+    "paper + simulated non-cruise": "+ simulated non-cruise energy, against whole flights",
+    "paper vs measured cruise": "against the measured cruise energy",
+}
 FIGURES = (
     ("figure1", "figure1"),
     ("parity", "parity"),
@@ -117,8 +121,8 @@ def _peer_table(ctx: BuildContext, peers: pd.DataFrame) -> dict[str, Any]:
     for _, r in peers.iterrows():
         kind = str(r["kind"])
         name = PEER_NAMES.get(str(r["model"]), str(r["model"]))
-        if kind == "paper":
-            name = "Choi 2026 Eqs. (3)–(9), cruise only"
+        if kind in EQ_KINDS:
+            name, kind = f"Choi 2026 Eqs. (3)–(9), {EQ_KINDS[kind]}", "equations"
         row = {"model": name, "kind": "peer" if kind.startswith("peer") else kind, "n": r["n"]}
         row["all"] = r["mape_all_pct"]
         for col, _p in pay_cols:
@@ -139,7 +143,8 @@ def _peer_table(ctx: BuildContext, peers: pd.DataFrame) -> dict[str, Any]:
         ],
         peer_rows,
         notes="Eqs. (3)–(9) give the energy of cruise only (Eq. 9 over the flight's path at the "
-        "programmed speed): their row compares cruise energy with whole flights (text). – : no "
+        "programmed speed): compared with whole flights as the paper does, with the replay's "
+        "simulated non-cruise energy added, and with the measured cruise energy (text). – : no "
         "flight of that payload in the model's evaluation set.",
     )
     kinds = peers["kind"].astype(str)
@@ -154,7 +159,10 @@ def _peer_table(ctx: BuildContext, peers: pd.DataFrame) -> dict[str, Any]:
         return float(sel.iloc[0]) if len(sel) else float("nan")
 
     mape_ours = of("simulator")
+    fair, cruise = of("paper + simulated non-cruise"), of("paper vs measured cruise")
     return {
+        "eq_fair": fair if np.isfinite(fair) else None,
+        "eq_cruise": cruise if np.isfinite(cruise) else None,
         "peer_table": peer_table,
         "best_peer": best_peer,
         "best_peer_name": PEER_NAMES.get(str(best_peer["model"]), str(best_peer["model"]))
@@ -196,27 +204,6 @@ def peer_sources_table(ctx: BuildContext) -> Any:
         css_class="small",
         notes="Verdict: the weakest status among the model's equations and constants.",
     )
-
-
-def _fair_equations(flights: pd.DataFrame) -> dict[str, Any] | None:
-    """MAPE of Eqs. (3)-(9)'s cruise energy plus the simulated non-cruise energy of the same
-    flight (replay), when the per-flight equation energy is in the validation file."""
-    if PAPER_EQ_COLUMN not in flights.columns:
-        return None
-    eq = pd.to_numeric(flights[PAPER_EQ_COLUMN], errors="coerce")
-    non_cruise = pd.to_numeric(flights["energy_sim_wh"], errors="coerce") - pd.to_numeric(
-        flights["sim_cruise_wh"], errors="coerce"
-    )
-    real = pd.to_numeric(flights["energy_real_wh"], errors="coerce")
-    fair = eq + non_cruise
-    ok = np.isfinite(fair) & np.isfinite(real)
-    if not ok.any():
-        return None
-    return {
-        "mape": float(mape(real[ok], fair[ok])),
-        "cruise_only": float(mape(real[ok], eq[ok])),
-        "n": int(ok.sum()),
-    }
 
 
 def _figures(ctx: BuildContext, n_flights: int, tol: float) -> dict[str, Any]:
@@ -307,7 +294,6 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     peer = _peer_table(ctx, peers)
     sources_table = peer_sources_table(ctx)
     share = parts.cruise_share(flights)
-    fair = _fair_equations(flights)
 
     # --- limits and sensitivity --------------------------------------------------------------
     wind_table, wind = parts.wind_residuals(ctx, frames)
@@ -364,8 +350,6 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "peer": peer,
         "sources_table": sources_table,
         "share": share,
-        "fair": fair,
-        "paper_eq_column": PAPER_EQ_COLUMN,
         "wind_table": wind_table,
         "wind": wind,
         "sens_table": sens_table,

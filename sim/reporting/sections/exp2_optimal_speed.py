@@ -228,9 +228,14 @@ def _table4(ctx: BuildContext, series: list, n_param: int, grid_max: float) -> t
         css_class="small",
         notes=f"Paper set: 95 % intervals over {integer(n_param)} draws of the uncertain "
         "parameters (the Monte Carlo covers the paper set; the realistic set's model-form "
-        f"spread is in the next table). * : no interior minimum; the optimum is at the "
-        f"{num(grid_max, 0)} m/s edge of the speed grid (or where the grid's flyable speeds "
-        "end). ΔE: distance of the minimum energy from the paper's range (0 inside it).",
+        "spread is in the next table). "
+        + (
+            f"* : no interior minimum; the optimum is at the {num(grid_max, 0)} m/s edge of the "
+            "speed grid (or where the grid's flyable speeds end). "
+            if any(not r["_interior"] for r in rows)
+            else ""
+        )
+        + "ΔE: distance of the minimum energy from the paper's range (0 inside it).",
     )
     return table, rows
 

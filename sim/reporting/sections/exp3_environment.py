@@ -279,7 +279,7 @@ def _tables(
         css_class="small",
         notes="Δ: change from the baseline at the same speed. The paper has no 10 m/s "
         "scenarios. – : not available (no calm-air optimum, or the speed cannot be flown in the "
-        "scenario)." + flag_note,
+        "scenario)." + (flag_note if _marked(rows, "e_", INFEASIBLE_MARK) else ""),
     )
     prows = [dict(r, platform="") for r in rows]
     _label_cells(prows, "_label_v")
@@ -326,10 +326,17 @@ def _planner(
         rcols,
         rows,
         css_class="small",
-        notes="Saving: % of the energy at the calm-air optimum. * : optimum at the edge of the "
-        "speeds flown." + flag_note + " – : no optimum.",
+        notes="Saving: % of the energy at the calm-air optimum."
+        + (" * : optimum at the edge of the speeds flown." if _marked(rows, "v_", "*") else "")
+        + (flag_note if _marked(rows, "v_", INFEASIBLE_MARK) else "")
+        + " – : no optimum.",
     )
     return planner
+
+
+def _marked(rows: list[dict[str, Any]], prefix: str, mark: str) -> bool:
+    """Whether any cell of the columns starting with ``prefix`` carries ``mark``."""
+    return any(mark in str(v) for r in rows for k, v in r.items() if k.startswith(prefix))
 
 
 def _summary(rows: list[dict[str, Any]], series: list[tuple[str, str]]) -> dict[str, Any]:

@@ -218,9 +218,14 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         ],
         rows4,
         css_class="small",
-        notes="* : no interior minimum on the speed grid; the value is the grid edge "
-        "(Experiment 2 extends the range). The equations' energy is that of cruise "
-        "alone; the simulator's includes take-off, climb, descent and landing.",
+        notes=(
+            "* : no interior minimum on the speed grid; the value is the grid edge "
+            "(Experiment 2 extends the range). "
+            if any(str(v).endswith("*") for r in rows4 for k, v in r.items() if "_v" in k)
+            else ""
+        )
+        + "The equations' energy is that of cruise alone; the simulator's includes take-off, "
+        "climb, descent and landing.",
     )
     # per-platform summary sentences: do the equations reproduce the paper's numbers?
     eq_claims = []
@@ -262,6 +267,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
 
     real = {
         "paper_eq": mape("paper"),
+        "paper_eq_fair": mape("paper + simulated non-cruise"),
+        "paper_eq_cruise": mape("paper vs measured cruise"),
         "sim": mape("simulator"),
         "floor": mape("floor"),
         "n": int(peers.loc[kinds == "paper", "n"].iloc[0]) if (kinds == "paper").any() else 0,

@@ -33,11 +33,12 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "SHA-256 of every table and figure this report shows and of the dataset files "
         f"(results/report/{CONTENT_FILE}, checkable with sha256sum -c).",
         [
-            Column("path", "File", numeric=False, css_class="code"),
+            Column("path", "File", numeric=False, fmt=breakable_path, css_class="path"),
             Column("kind", "Kind", numeric=False),
             Column("sha256", "SHA-256", numeric=False, css_class="hash"),
         ],
         prov["content"]["files"],
+        css_class="small fullwidth",
     )
     ctx.set_meta("git", prov["git"])
     ctx.set_meta("generated_utc", prov["generated_utc"].replace("T", " ").replace("+00:00", " UTC"))
@@ -130,6 +131,11 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "total_wall_s": sum(b["wall_s"] for b in prov["benchmarks"]),
         "sde": os.environ.get("SOURCE_DATE_EPOCH"),
     }
+
+
+def breakable_path(value: Any) -> str:
+    """A file path that may wrap after its slashes (zero-width spaces), never inside a name."""
+    return str(value).replace("/", "/\u200b")
 
 
 def short_hash(value: Any) -> str:
