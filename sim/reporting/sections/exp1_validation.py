@@ -324,7 +324,12 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         f"{num(min(paper_mapes), 2)}–{pct(max(paper_mapes), 2)} in "
         f"{ctx.paper_ref('Table', 2)} and an empirical floor of "
         f"{pct(peer['mape_floor'], 2)}; Choi's Eqs. (3)–(9), which give cruise energy only, "
-        f"miss these whole flights by {pct(peer['mape_paper_eq'], 1)}."
+        f"miss these whole flights by {pct(peer['mape_paper_eq'], 1)}"
+        + (
+            f" ({pct(peer['eq_fair'], 1)} with the simulated non-cruise energy added)."
+            if peer["eq_fair"] is not None
+            else "."
+        )
     )
     return {
         "cfg": cfg,
