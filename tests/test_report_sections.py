@@ -105,6 +105,9 @@ def test_accuracy_tables_of_every_mode_from_the_csvs(built: dict[str, Any]) -> N
     man = pd.read_csv(EXP / "exp1" / "manufacturer_check.csv")
     for v in man["error_cutoff_pct"]:
         assert f.num(v, 1, signed=True) in cells
+    ps = pd.read_csv(EXP / "exp1" / "table2_paper_set.csv")
+    for v in ps["mape_pct"]:
+        assert f.num(v, 2) in cells
     assert "Liu et al. 2017" in built["text"] and "liu2017" not in built["text"]
 
 
@@ -204,7 +207,7 @@ def test_equations_labelled_cruise_only_with_the_fair_version(tree: tuple[Path, 
     assert len(fair) == 1 and len(cruise) == 1, "the fixture has the equations' fair rows"
     text = _text(_render(root, templates))
     assert text.count("cruise only") >= 4
-    assert f"its MAPE against whole flights is {f.num(fair.iloc[0], 1)} %" in text
+    assert f"their MAPE against whole flights to {f.num(fair.iloc[0], 1)} %" in text
     assert "against the measured cruise energy alone the equations miss by " in text
     assert f.num(cruise.iloc[0], 1) in text
     peers[~peers["kind"].isin(["paper + simulated non-cruise", "paper vs measured cruise"])].to_csv(
@@ -422,6 +425,7 @@ def test_paper_set_only(tree: tuple[Path, Path]) -> None:
             "primary physics",
         ),
         ("exp1/manufacturer_check.csv", lambda d: d.drop(columns=["cutoff_min"]), "cutoff_min"),
+        ("exp1/table2_paper_set.csv", lambda d: d.drop(columns=["flight_set"]), "flight_set"),
         ("exp1/validation_planning.csv", lambda d: d[d["mode"] != "plan"], "mode 'plan'"),
         ("exp2/table4.csv", lambda d: d.assign(parameter_set="mystery"), "unknown parameter set"),
         ("exp2/table4.csv", lambda d: pd.concat([d, d]), "rows for"),

@@ -288,6 +288,57 @@ def paper_n_reading(summary: pd.DataFrame, paper_t2: Mapping[float, Any]) -> dic
     }
 
 
+def paper_set_table(ctx: BuildContext, ps: pd.DataFrame) -> tuple[Any, dict[str, Any]]:
+    """MAPE per validation mode on the paper's flight set (route + hover + ground), without the
+    ground tests, and on our route flights (table2_paper_set.csv)."""
+    ps = ps.copy()
+    ps["_label"] = ps["payload_g"].map(payload_label)
+    sets = list(dict.fromkeys(ps["flight_set"].astype(str)))
+    labels = _payload_order(ps["payload_g"])
+    rows = []
+    for fs in sets:
+        for lab in labels:
+            sel = ps[(ps["flight_set"] == fs) & (ps["_label"] == lab)]
+            if sel.empty:
+                continue
+            row: dict[str, Any] = {"set": fs, "payload": lab, "n": sel["n"].iloc[0]}
+            for m in MODES:
+                r = sel[sel["mode"].astype(str) == m]
+                row[f"m_{m}"] = float(r["mape_pct"].iloc[0]) if len(r) else float("nan")
+            rows.append(row)
+    for i, r in enumerate(rows):
+        r["set_cell"] = r["set"] if i == 0 or rows[i - 1]["set"] != r["set"] else ""
+    table = ctx.table(
+        "tab:exp1-paper-set",
+        f"MAPE on the flight set of {ctx.paper_ref('Table', 2)} (every log at its payloads: "
+        "route, hover and ground flights), without the ground tests, and on our route flights, "
+        "per validation mode. Hover flights: the calibrated model on their measured states; "
+        "ground flights: the calibration's ground and logger powers.",
+        [
+            Column("set_cell", "Flights", numeric=False),
+            Column("payload", "Payload", "g", numeric=False),
+            Column("n", "n", fmt=integer),
+            *(Column(f"m_{m}", MODE_WORDS[m], "%", fixed(2), group="MAPE") for m in MODES),
+        ],
+        rows,
+        css_class="small",
+    )
+    first, ours = sets[0], sets[-1]
+
+    def val(fs: str, lab: str, m: str = "plan") -> float:
+        r = [x for x in rows if x["set"] == fs and x["payload"] == lab]
+        return r[0][f"m_{m}"] if r else float("nan")
+
+    return table, {
+        "set": first,
+        "zero": labels[0] if labels else "",
+        "paper_zero": val(first, labels[0]) if labels else float("nan"),
+        "second": sets[1] if len(sets) > 2 else None,
+        "second_zero": val(sets[1], labels[0]) if len(sets) > 2 and labels else float("nan"),
+        "ours_zero": val(ours, labels[0]) if labels else float("nan"),
+    }
+
+
 # --- baselines and targets --------------------------------------------------------------------
 
 

@@ -88,6 +88,7 @@ def _inputs(config: Mapping[str, Any]) -> dict[str, str]:
     out = {
         "table2": results_path(config, "exp1/table2.csv"),
         "table2_planning": results_path(config, "exp1/table2_planning.csv"),
+        "paper_set": results_path(config, "exp1/table2_paper_set.csv"),
         "baselines": results_path(config, "exp1/baselines.csv"),
         "peers": results_path(config, "exp1/peer_models.csv"),
         "fit": results_path(config, "exp1/fit_parameters.csv"),
@@ -275,6 +276,9 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     )
     modes = parts.mode_tables(ctx, t2, t2p)
     accuracy = parts.accuracy_table(ctx, modes, paper_t2)
+    paper_set_table, paper_set = parts.paper_set_table(
+        ctx, ctx.csv("paper_set", ("mode", "flight_set", "payload_g", "n", "mape_pct"))
+    )
     diffs = {
         m: parts.paired_differences(ctx, "flights" if m == "replay" else "planning", frames[m], m)
         for m in parts.MODES
@@ -339,6 +343,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "tests_table": tests_table,
         "tests": tests,
         "reading": reading,
+        "paper_set_table": paper_set_table,
+        "paper_set": paper_set,
         "overall": overall,
         "plan_o": plan_o,
         "calm_o": calm_o,
