@@ -10,6 +10,7 @@ from sim.reporting.provenance import collect_provenance
 from sim.reporting.registry import BuildContext, Section, report_inputs
 
 MAX_LISTED_CHANGES = 15  # modified files listed by name; the rest are counted
+HASH_SHOWN = 12  # leading hex digits of a hash shown in a table cell; the full value is noted
 REPORT_RULE = "report"  # workflow/rules/report.smk
 CONTENT_FILE = "content.sha256"  # beside the report: the listing of the content hashes
 
@@ -32,11 +33,12 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "SHA-256 of every table and figure this report shows and of the dataset files "
         f"(results/report/{CONTENT_FILE}, checkable with sha256sum -c).",
         [
-            Column("path", "File", numeric=False, css_class="code"),
+            Column("path", "File", numeric=False, fmt=breakable_path, css_class="path"),
             Column("kind", "Kind", numeric=False),
             Column("sha256", "SHA-256", numeric=False, css_class="hash"),
         ],
         prov["content"]["files"],
+        css_class="small fullwidth",
     )
     ctx.set_meta("git", prov["git"])
     ctx.set_meta("generated_utc", prov["generated_utc"].replace("T", " ").replace("+00:00", " UTC"))
@@ -47,8 +49,8 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         [
             Column("name", "File", numeric=False, css_class="code"),
             Column("size_mb", "Size", "MB", fixed(2)),
-            Column("md5", "MD5", numeric=False, css_class="hash"),
-            Column("sha256", "SHA-256", numeric=False, css_class="hash"),
+            Column("md5", "MD5", numeric=False, fmt=short_hash, css_class="hash"),
+            Column("sha256", "SHA-256", numeric=False, fmt=short_hash, css_class="hash"),
         ],
         [
             {
@@ -58,6 +60,13 @@ def build(ctx: BuildContext) -> dict[str, Any]:
                 "sha256": f["sha256"] or "–",
             }
             for f in files
+        ],
+        notes="Hashes are shortened in the table; the full values:",
+        mono_notes=[
+            f"{f['name']} {algo}: {f[key]}"
+            for f in files
+            for algo, key in (("MD5", "md5"), ("SHA-256", "sha256"))
+            if f[key]
         ],
     )
     # the report's own benchmark file is from its previous run (this one is still going)
@@ -122,6 +131,18 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         "total_wall_s": sum(b["wall_s"] for b in prov["benchmarks"]),
         "sde": os.environ.get("SOURCE_DATE_EPOCH"),
     }
+
+
+def breakable_path(value: Any) -> str:
+    """A file path that may wrap after its slashes (zero-width spaces), never inside a name."""
+    return str(value).replace("/", "/\u200b")
+
+
+def short_hash(value: Any) -> str:
+    """The first :data:`HASH_SHOWN` hex digits of a hash and an ellipsis (the cell must not wrap
+    mid-string; the full value is printed under the table)."""
+    text = str(value)
+    return text if len(text) <= HASH_SHOWN else text[:HASH_SHOWN] + "…"
 
 
 def _per_rule(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
