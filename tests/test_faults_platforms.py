@@ -73,6 +73,8 @@ def test_shipped_platforms_pass_every_check(name):
         ("rotor_radius_m: {value: 0.2, source: test}",
          r"adjacent hubs are 0\.354 m apart, so the 0\.400 m discs overlap by 0\.046 m \(12 % of "
          r"a diameter\), beyond the tolerance of 5 %"),
+        ("rotor:\n  rotor_drag_coefficient: {value: 3.5, source: test}",
+         r"field rotor\.rotor_drag_coefficient: 3\.5 is greater than the maximum of 3"),
         ("battery:\n  mass_kg: {value: 1.5, source: test}",
          r"field battery\.mass_kg=1\.5 must be below mass_kg=1\.4"),
     ],
@@ -82,6 +84,15 @@ def test_impossible_platform_values_name_file_and_field(tmp_path, text, message)
     with pytest.raises(PlatformError, match=message) as err:
         load_platform(path)
     assert str(path) in str(err.value)
+
+
+def test_fitted_rotor_drag_within_the_literature_range_loads(tmp_path):
+    """Measured rotor-drag coefficients reach c = 0.7-2.1 (SOURCES.md); the M100 fit gives ~1.0,
+    so a transferred platform with c = 1.04 must load (the bound is the fit's, 3)."""
+    spec = load_platform(
+        _variant(tmp_path, "rotor:\n  rotor_drag_coefficient: {value: 1.04, source: fit}")
+    )
+    assert spec.rotor.rotor_drag_coefficient == 1.04
 
 
 def test_nan_mass_is_blamed_on_the_mass_not_the_payload(tmp_path):
