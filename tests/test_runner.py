@@ -170,6 +170,23 @@ def test_waypoint_not_reached_in_time() -> None:
     assert not res.success and "did not reach" in res.reason
 
 
+def test_checkpoint_passed_just_before_its_schedule_counts_as_reached() -> None:
+    """A 16 kg octocopter decelerating from 20 m/s passes within the tolerance of the end of
+    cruise just before its schedule and overshoots it by ~7 m just after; from then on the
+    descent set-point moves away, so a check from the schedule on never saw it (the realistic
+    Octocopter's beyond-grid speeds of Experiment 2 were all flagged 'waypoint missed')."""
+    from pathlib import Path
+
+    from sim.vehicle.spec import load_platform
+
+    fixture = Path(__file__).parent / "fixtures" / "platforms"
+    spec = load_platform(fixture / "octocopter_realistic_advance_ratio.yaml")
+    m = StraightMission(distance_m=1000.0, cruise_speed_ms=20.0, altitude_m=50.0)
+    res = simulate(spec, m, payload_kg=2.0)
+    assert res.success, res.reason
+    assert float(res.log["y"].max()) > 1000.0 + SimConfig().waypoint_tolerance_m  # overshoot
+
+
 def test_battery_depletion() -> None:
     cfg = SimConfig(initial_soc=0.03)
     res = simulate("iris", _straight(speed=5.0), payload_kg=0.3, config=cfg)

@@ -284,7 +284,7 @@ def _control(t, cdt, log_now, q, qv, rm, act, ncon, ref, ph_sched, w, rho, wind,
             missed = False
             while True:
                 kc = int(S[k, S_KCP])
-                if kc >= ncp[k] or t < cps[k, kc, 0]:
+                if kc >= ncp[k] or t < cps[k, kc, 0] - P[k, P_GRACE]:
                     break
                 d2 = (x - cps[k, kc, 1]) ** 2 + (y - cps[k, kc, 2]) ** 2 + (z - cps[k, kc, 3]) ** 2
                 if d2 <= P[k, P_WPTOL2]:

@@ -76,7 +76,9 @@ class SimConfig:
         max_altitude_excess_m: height above the highest set-point that counts as divergence.
         max_tracking_error_m: distance from the set-point that counts as divergence.
         waypoint_tolerance_m: a checkpoint (end of a mission segment) counts as reached
-            within this distance.
+            when the vehicle passes within this distance of it, from ``waypoint_grace_s``
+            before its schedule on (checkpoints in order): a heavy vehicle decelerating from a
+            fast cruise is within it just before the schedule and overshoots just after.
         waypoint_grace_s: a checkpoint must be reached within this time after its schedule.
         landing_timeout_s: touchdown must be detected within this time after the landing
             set-point has reached the ground.
