@@ -108,6 +108,8 @@ def test_accuracy_tables_of_every_mode_from_the_csvs(built: dict[str, Any]) -> N
     ps = pd.read_csv(EXP / "exp1" / "table2_paper_set.csv")
     for v in ps["mape_pct"]:
         assert f.num(v, 2) in cells
+    n0 = int(ps.loc[(ps["payload_g"].astype(str) == "0"), "n"].iloc[0])
+    assert n0 < 80 and f"Fewer flights than the paper's n: {80 - n0} of 80 at 0 g" in built["text"]
     assert "Liu et al. 2017" in built["text"] and "liu2017" not in built["text"]
 
 

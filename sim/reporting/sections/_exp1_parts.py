@@ -288,9 +288,12 @@ def paper_n_reading(summary: pd.DataFrame, paper_t2: Mapping[float, Any]) -> dic
     }
 
 
-def paper_set_table(ctx: BuildContext, ps: pd.DataFrame) -> tuple[Any, dict[str, Any]]:
+def paper_set_table(
+    ctx: BuildContext, ps: pd.DataFrame, paper_t2: Mapping[float, Any] | None = None
+) -> tuple[Any, dict[str, Any]]:
     """MAPE per validation mode on the paper's flight set (route + hover + ground), without the
-    ground tests, and on our route flights (table2_paper_set.csv)."""
+    ground tests, and on our route flights (table2_paper_set.csv); with ``paper_t2`` (the paper's
+    Table 2 per payload) a note names the payloads whose n falls short of the paper's."""
     ps = ps.copy()
     ps["_label"] = ps["payload_g"].map(payload_label)
     sets = list(dict.fromkeys(ps["flight_set"].astype(str)))
@@ -308,6 +311,21 @@ def paper_set_table(ctx: BuildContext, ps: pd.DataFrame) -> tuple[Any, dict[str,
             rows.append(row)
     for i, r in enumerate(rows):
         r["set_cell"] = r["set"] if i == 0 or rows[i - 1]["set"] != r["set"] else ""
+    short = []
+    first_rows = [r for r in rows if r["set"] == (sets[0] if sets else None)]
+    for p_g, pv in sorted((paper_t2 or {}).items()):
+        r = [x for x in first_rows if x["payload"] == payload_label(p_g)]
+        if r and int(r[0]["n"]) < int(pv["n"]):
+            n_paper, n_ours = int(pv["n"]), int(r[0]["n"])
+            short.append(f"{n_paper - n_ours} of {n_paper} at {r[0]['payload']} g")
+    notes = (
+        "Fewer flights than the paper's n: "
+        + ", ".join(short)
+        + " (route flights whose log misses the take-off or the landing cannot be flown, and a "
+        "reduced configuration, exp1.flights, flies a subset; left out of every mode)."
+        if short
+        else ""
+    )
     table = ctx.table(
         "tab:exp1-paper-set",
         f"MAPE on the flight set of {ctx.paper_ref('Table', 2)} (every log at its payloads: "
@@ -321,6 +339,7 @@ def paper_set_table(ctx: BuildContext, ps: pd.DataFrame) -> tuple[Any, dict[str,
             *(Column(f"m_{m}", MODE_WORDS[m], "%", fixed(2), group="MAPE") for m in MODES),
         ],
         rows,
+        notes,
         css_class="small",
     )
     first, ours = sets[0], sets[-1]

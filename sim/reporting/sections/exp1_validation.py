@@ -277,7 +277,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     modes = parts.mode_tables(ctx, t2, t2p)
     accuracy = parts.accuracy_table(ctx, modes, paper_t2)
     paper_set_table, paper_set = parts.paper_set_table(
-        ctx, ctx.csv("paper_set", ("mode", "flight_set", "payload_g", "n", "mape_pct"))
+        ctx, ctx.csv("paper_set", ("mode", "flight_set", "payload_g", "n", "mape_pct")), paper_t2
     )
     diffs = {
         m: parts.paired_differences(ctx, "flights" if m == "replay" else "planning", frames[m], m)
