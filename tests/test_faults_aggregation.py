@@ -168,3 +168,37 @@ def test_exp23_schemas_allow_extra_columns(table):
     name = table.removeprefix("exp2_")
     frame = out[name].assign(a_new_column=1.0)
     assert "a_new_column" in validate(frame, table).columns
+
+
+def test_parameter_monte_carlo_bands_stay_with_the_paper_set(tmp_path, monkeypatch):
+    """The parameter Monte Carlo covers the paper set only (rule exp2_parameter_mc); the
+    realistic rows must not inherit the paper set's draws (they did: the draws carried no set,
+    and the realistic set's renamed platforms matched them), their uncertainty is the model form."""
+    import yaml
+
+    from sim.experiments.exp1.calibration import Calibration
+    from sim.experiments.exp23.exp2 import parameter_mc_curves
+    from sim.experiments.exp23.transfer import DragAnchor, realistic_document
+    from sim.vehicle import spec as spec_mod
+
+    cfg_all = yaml.safe_load(open("config/config.yaml", encoding="utf-8"))
+    anchor = DragAnchor.from_config(cfg_all["exp2"]["transfer"]["drag_area"])
+    cal = Calibration(rotor_factor=1.04, rotor_drag_coefficient=1.0, drag_area_m2=0.044,
+                      avionics_power_w=26.0, interference=2.2, physics="advance_ratio")  # fmt: skip
+    name = "iris_realistic_advance_ratio"
+    doc = realistic_document(
+        load_platform("iris"), load_platform("m100_rodrigues"), cal, 0.2, anchor, "test", name
+    )
+    (tmp_path / f"{name}.yaml").write_text(yaml.safe_dump(doc))
+    monkeypatch.setattr(spec_mod, "EXTRA_PLATFORM_DIRS", [*spec_mod.EXTRA_PLATFORM_DIRS, tmp_path])
+    cfg = {**_exp2_cfg(), "parameter_sets": ["paper", "realistic"]}
+    sim = _sim(exp2_points(cfg))
+    draws = parameter_mc_curves(sim[sim["parameter_set"] == "paper"], cfg)
+    out = exp2_tables(sim, cfg, PAPER, draws, variant="advance_ratio")
+    t4 = out["table4"][out["table4"]["model"] == "sim"].set_index("parameter_set")
+    assert t4.loc["paper", "n_param"] == 20 and math.isfinite(t4.loc["paper", "v_opt_param_lo"])
+    assert t4.loc["realistic", "n_param"] == 0
+    assert math.isnan(t4.loc["realistic", "v_opt_param_lo"])
+    curves = out["speed_curves"]
+    real = curves[(curves["parameter_set"] == "realistic") & (curves["model"] == "sim")]
+    assert len(real) and real["energy_param_lo_wh"].isna().all()

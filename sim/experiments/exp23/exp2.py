@@ -334,6 +334,10 @@ def exp2_tables(
     def fn(sub, c, with_paper, mc_draws=None, ext=None, beyond=None):
         return _set_tables(sub, c, paper_values, mc_draws, ext, with_paper, beyond)
 
+    if mc_draws is not None and "parameter_set" not in mc_draws:
+        # the parameter Monte Carlo covers the paper set only (rule exp2_parameter_mc); the
+        # realistic set's uncertainty is its model-form spread (``form``)
+        mc_draws = mc_draws.assign(parameter_set="paper")
     extra = {"mc_draws": mc_draws, "ext": ext, "beyond": beyond}
     out = per_set(sim, cfg, variant, fn, extra)
     t4 = out["table4"]
@@ -359,7 +363,8 @@ def _set_tables(
     """:func:`exp2_tables` for one parameter set (cases named by their set's platform)."""
     env, dist, height = _env(cfg)
     speeds = speed_grid(cfg["speeds"])
-    mc_draws = parameter_mc_curves(sim, cfg) if mc_draws is None else mc_draws
+    if mc_draws is None:
+        mc_draws = parameter_mc_curves(sim, cfg) if with_paper else pd.DataFrame(columns=MC_COLUMNS)
     ext = extended_table(sim, cfg) if ext is None else ext
     curves, table, checks = [], [], []
     for platform, m in cases(cfg):
