@@ -21,9 +21,16 @@ from sim.planner.agreement import TOLERANCE, cases, compared, run_case, summary
 
 pytestmark = pytest.mark.slow
 
+#: The full grid (518 cases) takes ~80 min on 2 cores; by default the test flies every
+#: STRIDE-th case (a deterministic subset over every platform, kind, speed and wind), and
+#: ``UAV_ENERGY_FULL_AGREEMENT=1`` flies them all.
+STRIDE = 1 if os.environ.get("UAV_ENERGY_FULL_AGREEMENT") else 11
+
 
 def test_quasi_steady_agrees_with_the_closed_loop_on_the_grid() -> None:
-    rows = map_processes(run_case, cases(), os.cpu_count() or 1)
+    grid = cases()[::STRIDE]
+    assert {c.platform for c in grid} == {c.platform for c in cases()}
+    rows = map_processes(run_case, grid, os.cpu_count() or 1)
     done = [r for r in rows if not r["skipped"]]
     assert len(done) > 0.9 * len(rows)  # only cases beyond a platform are skipped
     ill = [r for r in done if r.get("cutoff_ill_conditioned")]
