@@ -110,6 +110,15 @@ def _quote(q: Mapping[str, Any]) -> str:
     return f"“{q['quote']}” ({q['where']})"
 
 
+def _beyond_grid(s: pd.DataFrame, closed_loop: str, extended: str) -> pd.Series:
+    """The optimum over the closed-loop speeds flown beyond the grid where the run has them,
+    else the quasi-steady extended search (the check)."""
+    ext = pd.to_numeric(s[extended], errors="coerce")
+    if closed_loop not in s:
+        return ext
+    return pd.to_numeric(s[closed_loop], errors="coerce").fillna(ext)
+
+
 def _speed_claim(t4: pd.DataFrame, sets: list[str], q: Mapping[str, Any]) -> dict[str, Any]:
     lo, hi = float(q["values"]["v_lo_ms"]), float(q["values"]["v_hi_ms"])
     cells, holds = {}, {}
@@ -119,14 +128,14 @@ def _speed_claim(t4: pd.DataFrame, sets: list[str], q: Mapping[str, Any]) -> dic
             cells[ps], holds[ps] = MISSING, None
             continue
         grid = s["v_opt_ms"].astype(float)
-        ext = pd.to_numeric(s["v_opt_extended_ms"], errors="coerce")
+        ext = _beyond_grid(s, "v_opt_closed_loop_ms", "v_opt_extended_ms")
         n_edge = int((~as_bool(s["interior"])).sum())
         inside = int(
             sum(outside_range(v, lo - V_MATCH_MS, hi + V_MATCH_MS) == 0.0 for v in ext.dropna())
         )
         cells[ps] = (
             f"{span(grid.min(), grid.max(), decimals=1)} m/s on the grid ({n_edge} of {len(s)} "
-            f"at its edge); {span(ext.min(), ext.max(), decimals=1)} m/s extended, "
+            f"at its edge); {span(ext.min(), ext.max(), decimals=1)} m/s beyond it, "
             f"{inside} of {int(ext.notna().sum())} within the paper's range"
         )
         holds[ps] = inside == int(ext.notna().sum()) and inside > 0
@@ -145,14 +154,15 @@ def _energy_claim(t4: pd.DataFrame, sets: list[str], paper: Mapping[str, Any]) -
             outside_range(float(e), a, b) == 0.0
             for e, a, b in zip(s["e_min_wh"], lo, hi, strict=True)
         ]
+        e_beyond = _beyond_grid(s, "e_min_closed_loop_wh", "e_min_extended_wh")
         ext = [
             outside_range(float(e), a, b) == 0.0
-            for e, a, b in zip(s["e_min_extended_wh"], lo, hi, strict=True)
+            for e, a, b in zip(e_beyond, lo, hi, strict=True)
             if pd.notna(e)
         ]
         cells[ps] = (
             f"inside in {sum(grid)} of {len(grid)} cases on the grid, {sum(ext)} of {len(ext)} "
-            "on the extended range"
+            "beyond it"
         )
         holds[ps] = bool(ext) and all(ext)
     ranges = "; ".join(
@@ -415,8 +425,10 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         rows,
         css_class="small claims",
         notes=f"An optimal speed counts as within the paper's range within ±{num(V_MATCH_MS, 1)} "
-        "m/s (half the grid step); the verdict on the speed uses the extended range (no grid "
-        "edge). – : not in this run's configuration, or no optimum.",
+        "m/s (half the grid step); the verdicts on speed and energy use the optimum beyond "
+        "the grid (closed-loop speeds flown past its edge; the quasi-steady extended search "
+        "where none were flown), so no grid edge decides them. – : not in this run's "
+        "configuration, or no optimum.",
     )
     return {
         "claims_table": claims_table,

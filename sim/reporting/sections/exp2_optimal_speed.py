@@ -198,6 +198,8 @@ def _table4(ctx: BuildContext, series: list, n_param: int, grid_max: float) -> t
                 else float("nan"),
                 "_v_ext": float(r["v_opt_extended_ms"]),
                 "_v_cl": float(r["v_opt_closed_loop_ms"]),
+                "_cl_interior": pd.notna(r["v_opt_closed_loop_ms"])
+                and bool(as_bool(pd.Series([r["interior_closed_loop"]])).iloc[0]),
             }
         )
     _label_cells(rows)
@@ -399,7 +401,18 @@ def _set_stats(rows: list[dict[str, Any]], key: tuple[str, str]) -> dict[str, An
         "v_ext": span(min(ext), max(ext), decimals=1) if ext else MISSING,
         "v_ext_lo": min(ext) if ext else float("nan"),
         "v_cl": span(min(cl), max(cl), decimals=1) if cl else MISSING,
+        "n_cl": len(cl),
+        "n_cl_interior": sum(r.get("_cl_interior", False) for r in rs),
     }
+
+
+def _interior_words(st: Mapping[str, Any]) -> str:
+    """'every optimum an interior minimum' or 'k of n optima interior' of the closed loop."""
+    k, n = st.get("n_cl_interior", 0), st.get("n", 0)
+    if n and k == n:
+        return "every optimum an interior minimum of the closed loop"
+    optima = plural(n, "optimum", "optima")
+    return f"{integer(k)} of {optima} an interior minimum of the closed loop"
 
 
 def _relation(lo: float, hi: float, paper_lo: float, paper_hi: float) -> str:
@@ -454,13 +467,13 @@ def build(ctx: BuildContext) -> dict[str, Any]:
             f"{sim_p['v']} m/s on the paper's {num(grid_min, 0)}–{num(grid_max, 0)} m/s grid "
             f"({_relation(sim_p['v_lo'], sim_p['v_hi'], *paper_v)} the paper's "
             f"{span(*paper_v, decimals=0)} m/s; {integer(sim_p['n_edge'])} of "
-            f"{plural(sim_p['n'], 'case')} at the grid's edge) and at {sim_p['v_ext']} m/s on the "
-            "range extended to the maximum level speed"
+            f"{plural(sim_p['n'], 'case')} at the grid's edge) and at {sim_p['v_cl']} m/s with "
+            f"closed-loop speeds flown beyond the grid ({_interior_words(sim_p)})"
         )
     if sim_r["n"]:
         parts.append(
             f"with the M100-learned efficiencies (realistic set) at {sim_r['v']} m/s on the "
-            f"grid and {sim_r['v_ext']} m/s extended"
+            f"grid and {sim_r['v_cl']} m/s beyond it ({_interior_words(sim_r)})"
         )
     if parts:
         text = "; ".join(parts) + "."
