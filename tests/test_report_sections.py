@@ -525,3 +525,15 @@ def test_section_helpers() -> None:
     assert "nominal capacity" in infeasible_reason("paper", "battery_depleted", 109.3)
     assert "thrust-share" in infeasible_reason("sim", "infeasible", float("nan"))
     assert infeasible_reason("sim", "odd 12.5 text", 1.0) == "not stated"
+
+
+def test_exp3_says_when_the_calm_optimum_is_the_grid_edge(tree: tuple[Path, Path]) -> None:
+    root, templates = tree
+    assert "the calm-air optimum is the grid's edge" not in _text(_render(root, templates))
+    p, t3 = _csv(root, "exp3/table3.csv")
+    sel = (t3["model"] == "sim") & (t3["scenario"] == "baseline") & (t3["platform"] == "iris")
+    t3.loc[sel & (t3["parameter_set"] == "paper"), ["interior", "v_base_opt_ms"]] = [False, 16.0]
+    t3.to_csv(p, index=False)
+    text = _text(_render(root, templates))
+    assert "for the Iris (simulator, paper set) the calm-air optimum is the grid's edge, 16" in text
+    assert "Iris (simulator, realistic set) the calm-air" not in text

@@ -502,6 +502,8 @@ def _headwind(
                         "_rel": rel,
                         "_series": SERIES_WORDS[(model, ps)],
                         "_scen": str(scen),
+                        # one mention per platform and series in the text (both headwinds)
+                        "_who": f"{plat}|{model}|{ps}",
                     }
                 )
     _label_cells(rows)
@@ -591,6 +593,22 @@ def _figures(ctx: BuildContext, wind_lo: float, wind_hi: float) -> dict[str, Any
     }
 
 
+def _calm_optimum_at_edge(ctx: BuildContext, t3: pd.DataFrame) -> dict[str, Any]:
+    """The simulator's series whose calm-air optimum is at the edge of Experiment 3's speed
+    grid (no interior minimum): there the penalty 'at the calm-air optimum' is the one at the
+    grid's edge."""
+    base = str(ctx.config.get("exp3", {}).get("baseline", "baseline"))
+    sel = t3[(t3["model"] == "sim") & (t3["scenario"].astype(str) == base)]
+    sel = sel[~as_bool(sel["interior"])]
+    who = [
+        f"{platform_name(r.platform)} ({SERIES_WORDS[('sim', r.parameter_set)]})"
+        for r in sel.itertuples()
+        if ("sim", r.parameter_set) in SERIES_WORDS
+    ]
+    v = pd.to_numeric(sel["v_base_opt_ms"], errors="coerce")
+    return {"who": who, "v": float(v.max()) if len(v) else float("nan")}
+
+
 def build(ctx: BuildContext) -> dict[str, Any]:
     """Tables, figures and generated sentences of the Experiment 3 section."""
     t3 = ctx.csv("table3", T3_COLUMNS)
@@ -612,6 +630,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     wtrends, wind_lo, wind_hi = _wind_trends(wind)
     figs = _figures(ctx, wind_lo, wind_hi)
     primary = summary[f"{series[0][0]}_{series[0][1]}"]
+    edge = _calm_optimum_at_edge(ctx, t3)
     set_words = {"paper": "the paper's parameters", "realistic": "the M100-learned efficiencies"}
     phrases = []
     for ps in sets:
@@ -639,6 +658,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     )
     return {
         **tables,
+        "edge": edge,
         "planner": planner,
         "head_table": head_table,
         "head_rows": head_rows,
