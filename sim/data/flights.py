@@ -50,7 +50,7 @@ RAW_COLUMNS: tuple[str, ...] = (
     "linear_acceleration_y",
     "linear_acceleration_z",
 )
-_RENAME = {
+RAW_RENAME = {
     "time": "t_s",
     "wind_speed": "anemometer_speed_ms",
     "wind_angle": "anemometer_angle_deg",
@@ -139,7 +139,7 @@ def read_flight_csv(source: str | os.PathLike[str] | IO[bytes], flight: int) -> 
         raise FlightFormatError(f"flight {flight}: missing columns {missing}")
     if len(df) < 2:
         raise FlightFormatError(f"flight {flight}: fewer than two samples")
-    df = df.loc[:, list(RAW_COLUMNS)].rename(columns=_RENAME)
+    df = df.loc[:, list(RAW_COLUMNS)].rename(columns=RAW_RENAME)
     df.insert(0, "flight", np.int64(flight))
     return df
 

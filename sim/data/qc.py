@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from sim.data.flights import _RENAME, RAW_COLUMNS
+from sim.data.flights import RAW_RENAME, RAW_COLUMNS
 from sim.data.phases import Segmentation
 
 
@@ -76,7 +76,7 @@ def qc_flags(
         flags.append("sample_gap")
     if dt.size and np.any(dt <= 0):
         flags.append("time_not_increasing")
-    logged = [_RENAME[c] for c in RAW_COLUMNS]
+    logged = [RAW_RENAME[c] for c in RAW_COLUMNS]
     if df[logged].isna().to_numpy().any():
         flags.append("missing_values")
     v = df["voltage_v"].to_numpy(dtype=float)

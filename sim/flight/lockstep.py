@@ -74,7 +74,7 @@ from sim.flight.control import (
     cascade_one,
 )
 from sim.flight.mission import IDLE_AFTER, IDLE_BEFORE, LAND, PHASES, TAKEOFF, Mission
-from sim.flight.result import _NCOL, LOG_COLUMNS, Result, SimConfig
+from sim.flight.result import LOG_COLUMNS, N_LOG_COLUMNS, Result, SimConfig
 from sim.flight.status import ExitStatus
 from sim.physics.aero import parasite_drag
 from sim.physics.atmosphere import Environment, WindField
@@ -381,7 +381,7 @@ class _Batch:
         self.xfrc = np.zeros((k, 3))
         self.ref = np.empty((REF_BLOCK, k, 9))
         self.ph = np.empty((REF_BLOCK, k), dtype=np.int64)
-        self.log = np.empty((LOG_BLOCK, k, _NCOL))
+        self.log = np.empty((LOG_BLOCK, k, N_LOG_COLUMNS))
         self.log_ph = np.empty((LOG_BLOCK, k), dtype=np.int64)
         self.ctl = ControllerBatch([f.ctl for f in flights])
         self.pc = PowerChain.batch(
@@ -606,7 +606,7 @@ def _result(b: _Batch, j: int, i: int, t: float, status: ExitStatus, reason: str
     }
     gx, gy, _ = f.traj.goal
     t_stop = td if td == td else t
-    log = np.concatenate(f.logs) if f.logs else np.empty((0, _NCOL))
+    log = np.concatenate(f.logs) if f.logs else np.empty((0, N_LOG_COLUMNS))
     phases = np.concatenate(f.phases) if f.phases else np.empty(0, dtype=np.int64)
     f.logs, f.phases = [], []
     return assemble(

@@ -50,7 +50,7 @@ LOG_COLUMNS: tuple[str, ...] = (
     "wind_n_ms",
     "wind_u_ms",
 )
-_NCOL = len(LOG_COLUMNS)
+N_LOG_COLUMNS = len(LOG_COLUMNS)
 
 
 class InfeasibleError(ValueError):
