@@ -488,7 +488,7 @@ def test_report_peer_sources_table() -> None:
 
     class Ctx:  # the one BuildContext method the builder uses
         def table(
-            self, label: str, caption: str, columns: list, rows: list, notes: str = ""
+            self, label: str, caption: str, columns: list, rows: list, notes: str = "", **_: object
         ) -> tuple:
             return label, [c.key for c in columns], rows
 
