@@ -178,9 +178,11 @@ exp1:
 # Experiment 2: energy-optimal cruise speed (Choi 2026 sec. 2.2 and 3.2, Table 4, Figure 2).
 # Closed-loop MuJoCo missions (model "sim") and the paper's Eqs. (3)-(9) (model "paper").
 exp2:
-  # Missions per Snakemake job (~1 CPU-s each; a job costs ~1.5 CPU-s of Snakemake wrapper and
-  # imports, so 24 keeps that below 6 % while leaving ~15-25 jobs per experiment to balance).
-  batch_size: 24
+  # Missions per Snakemake job, flown as one lockstep batch (sim.flight.runner.simulate_batch):
+  # the per-vehicle cost falls with the batch size (python -m sim.bench: 7 missions/s at K = 8,
+  # 11 at 32, 14 at 128) and each job pays ~3 s of start-up; 64 leaves ~8-12 jobs per
+  # experiment and parameter set to balance over the cores. Results do not depend on it.
+  batch_size: 64
   # Choi 2026 sec. 2.2: 5 km straight line. The altitude is not stated there; 50 m is one of the
   # M100 test altitudes (sec. 2.1.1). Heading 0 = north (only matters with wind).
   # power_dt_s: the power chain is solved at the 10 Hz log rate rather than every 20 ms control
@@ -263,7 +265,7 @@ exp2:
 
 # Experiment 3: environmental penalties (Choi 2026 sec. 2.3 and 3.3, Table 3, Figure 3).
 exp3:
-  batch_size: 24
+  batch_size: 64                   # as exp2.batch_size
   # Mission and pack scaling are Experiment 2's (exp2.mission, exp2.capacity_factor): the calm
   # baselines are Experiment 2's missions.
   cases:                # Choi 2026 Figure 3 / Table 3
