@@ -21,7 +21,7 @@ from sim.planner.agreement import TOLERANCE, cases, compared, run_case, summary
 
 pytestmark = pytest.mark.slow
 
-#: The full grid (518 cases) takes ~80 min on 2 cores; by default the test flies every
+#: The full grid (518 cases) takes ~20 min on 2 cores; by default the test flies every
 #: STRIDE-th case (a deterministic subset over every platform, kind, speed and wind), and
 #: ``UAV_ENERGY_FULL_AGREEMENT=1`` flies them all.
 STRIDE = 1 if os.environ.get("UAV_ENERGY_FULL_AGREEMENT") else 11
