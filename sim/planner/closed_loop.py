@@ -21,7 +21,7 @@ from sim.physics.atmosphere import Environment
 from sim.physics.constants import J_PER_WH
 from sim.planner.base import CLOSED_LOOP, PlannerError, one_line
 from sim.planner.platforms import ResolvedPlatform
-from sim.planner.request import Request, make_estimate
+from sim.planner.request import Request, make_endurance, make_estimate, make_range
 from sim.planner.results import Endurance, Estimate, Range, Trace
 from sim.planner.routes import time_bound_s
 from sim.vehicle.spec import PlatformError, PlatformSpec
@@ -163,23 +163,8 @@ def endurance(
 ) -> Endurance:
     """Hover endurance to the reserve, closed loop (see :func:`sim.planner.endurance`)."""
     f = to_reserve(spec, mission, env, seed, payload_kg, reserve)
-    e = f.energy_to_reserve_wh
-    dur = f.t_reserve_s
-    return Endurance(
-        platform=spec.name,
-        parameter_source=rp.parameter_source,
-        payload_kg=payload_kg,
-        altitude_m=altitude_m,
-        reserve_fraction=reserve,
-        endurance_s=dur,
-        to_cutoff_s=float(f.res.flight_time_s),
-        energy_to_reserve_wh=e,
-        mean_power_w=e * J_PER_WH / dur if dur > 0 else math.nan,
-        reserve_reached=f.reached,
-        model=MODEL,
-        payload_drag_area_m2=rp.payload_drag_area_m2,
-        payload_drag_source=rp.payload_drag_source,
-    )
+    return make_endurance(rp, spec, MODEL, payload_kg, altitude_m, reserve, f.t_reserve_s,
+                          f.res.flight_time_s, f.energy_to_reserve_wh, f.reached)  # fmt: skip
 
 
 def max_range(
@@ -196,20 +181,6 @@ def max_range(
 ) -> Range:
     """Straight-line range to the reserve, closed loop (see :func:`sim.planner.max_range`)."""
     f = to_reserve(spec, mission, env, seed, payload_kg, reserve)
-    return Range(
-        platform=spec.name,
-        parameter_source=rp.parameter_source,
-        payload_kg=payload_kg,
-        speed_ms=speed_ms,
-        heading_deg=heading_deg,
-        altitude_m=altitude_m,
-        reserve_fraction=reserve,
-        range_m=f.range_m,
-        to_cutoff_m=float(f.res.extra["distance_m"]),
-        flight_time_s=f.t_reserve_s,
-        energy_to_reserve_wh=f.energy_to_reserve_wh,
-        reserve_reached=f.reached,
-        model=MODEL,
-        payload_drag_area_m2=rp.payload_drag_area_m2,
-        payload_drag_source=rp.payload_drag_source,
-    )
+    return make_range(rp, spec, MODEL, payload_kg, speed_ms, heading_deg, altitude_m, reserve,
+                      f.range_m, f.res.extra["distance_m"], f.t_reserve_s,
+                      f.energy_to_reserve_wh, f.reached)  # fmt: skip

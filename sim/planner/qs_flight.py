@@ -16,7 +16,6 @@ import numpy as np
 
 from sim.flight.mission import PHASES, Mission
 from sim.physics.atmosphere import Environment
-from sim.physics.constants import J_PER_WH
 from sim.planner.base import QUASI_STEADY, PlannerError
 from sim.planner.checks import check_steady_trim
 from sim.planner.discharge import Discharge, discharge
@@ -29,7 +28,7 @@ from sim.planner.qs_mission import (
     power_timelines,
     touchdown_s,
 )
-from sim.planner.request import Request, make_estimate
+from sim.planner.request import Request, make_endurance, make_estimate, make_range
 from sim.planner.results import Endurance, Estimate, Range, Trace
 from sim.planner.weather import WindProfile
 from sim.vehicle.spec import PlatformSpec
@@ -170,22 +169,8 @@ def endurance(
     """Hover endurance to the reserve (see :func:`sim.planner.endurance`)."""
     _, d = _to_cutoff(spec, payload_kg, 0.0, env, wind, mission)
     t, reached = _at_reserve(d, reserve)
-    e = d.energy_until_wh(t)
-    return Endurance(
-        platform=spec.name,
-        parameter_source=rp.parameter_source,
-        payload_kg=payload_kg,
-        altitude_m=altitude_m,
-        reserve_fraction=reserve,
-        endurance_s=t,
-        to_cutoff_s=d.end_s,
-        energy_to_reserve_wh=e,
-        mean_power_w=e * J_PER_WH / t if t > 0 else math.nan,
-        reserve_reached=reached,
-        model=MODEL,
-        payload_drag_area_m2=rp.payload_drag_area_m2,
-        payload_drag_source=rp.payload_drag_source,
-    )
+    return make_endurance(rp, spec, MODEL, payload_kg, altitude_m, reserve, t, d.end_s,
+                          d.energy_until_wh(t), reached)  # fmt: skip
 
 
 def max_range(
@@ -209,20 +194,5 @@ def max_range(
         x, y, _ = position_at(p.pieces, ts)
         return float(np.hypot(x - x0, y - y0))
 
-    return Range(
-        platform=spec.name,
-        parameter_source=rp.parameter_source,
-        payload_kg=payload_kg,
-        speed_ms=speed_ms,
-        heading_deg=heading_deg,
-        altitude_m=altitude_m,
-        reserve_fraction=reserve,
-        range_m=dist(t),
-        to_cutoff_m=dist(d.end_s),
-        flight_time_s=t,
-        energy_to_reserve_wh=d.energy_until_wh(t),
-        reserve_reached=reached,
-        model=MODEL,
-        payload_drag_area_m2=rp.payload_drag_area_m2,
-        payload_drag_source=rp.payload_drag_source,
-    )
+    return make_range(rp, spec, MODEL, payload_kg, speed_ms, heading_deg, altitude_m, reserve,
+                      dist(t), dist(d.end_s), t, d.energy_until_wh(t), reached)  # fmt: skip

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from sim.flight.mission import Mission
 from sim.physics.atmosphere import Environment
+from sim.physics.constants import J_PER_WH
 from sim.planner.base import (
     CLOSED_LOOP,
     DEFAULT_ALTITUDE_M,
@@ -24,7 +25,7 @@ from sim.planner.base import (
 )
 from sim.planner.checks import check_altitude, check_payload, check_reserve, check_speed
 from sim.planner.platforms import ResolvedPlatform, resolve_platform, with_payload_drag
-from sim.planner.results import Estimate, Trace
+from sim.planner.results import Endurance, Estimate, Range, Trace
 from sim.planner.routes import Route, build_mission, flight_heights, load_route
 from sim.planner.weather import WindProfile, load_wind_file
 from sim.vehicle.spec import PlatformSpec
@@ -189,4 +190,69 @@ def make_estimate(
         payload_drag_area_m2=rp.payload_drag_area_m2,
         payload_drag_source=rp.payload_drag_source,
         trace=trace,
+    )
+
+
+def make_endurance(
+    rp: ResolvedPlatform,
+    spec: PlatformSpec,
+    model: str,
+    payload_kg: float,
+    altitude_m: float,
+    reserve: float,
+    endurance_s: float,
+    to_cutoff_s: float,
+    energy_wh: float,
+    reached: bool,
+) -> Endurance:
+    """The :class:`Endurance` of a model's hover to the reserve (its mean power derived)."""
+    return Endurance(
+        platform=spec.name,
+        parameter_source=rp.parameter_source,
+        payload_kg=payload_kg,
+        altitude_m=altitude_m,
+        reserve_fraction=reserve,
+        endurance_s=float(endurance_s),
+        to_cutoff_s=float(to_cutoff_s),
+        energy_to_reserve_wh=float(energy_wh),
+        mean_power_w=energy_wh * J_PER_WH / endurance_s if endurance_s > 0 else math.nan,
+        reserve_reached=bool(reached),
+        model=model,
+        payload_drag_area_m2=rp.payload_drag_area_m2,
+        payload_drag_source=rp.payload_drag_source,
+    )
+
+
+def make_range(
+    rp: ResolvedPlatform,
+    spec: PlatformSpec,
+    model: str,
+    payload_kg: float,
+    speed_ms: float,
+    heading_deg: float,
+    altitude_m: float,
+    reserve: float,
+    range_m: float,
+    to_cutoff_m: float,
+    flight_time_s: float,
+    energy_wh: float,
+    reached: bool,
+) -> Range:
+    """The :class:`Range` of a model's straight flight to the reserve."""
+    return Range(
+        platform=spec.name,
+        parameter_source=rp.parameter_source,
+        payload_kg=payload_kg,
+        speed_ms=speed_ms,
+        heading_deg=heading_deg,
+        altitude_m=altitude_m,
+        reserve_fraction=reserve,
+        range_m=float(range_m),
+        to_cutoff_m=float(to_cutoff_m),
+        flight_time_s=float(flight_time_s),
+        energy_to_reserve_wh=float(energy_wh),
+        reserve_reached=bool(reached),
+        model=model,
+        payload_drag_area_m2=rp.payload_drag_area_m2,
+        payload_drag_source=rp.payload_drag_source,
     )
