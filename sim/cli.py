@@ -23,7 +23,7 @@ import math
 import sys
 import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -244,6 +244,18 @@ def _bar(desc: str, unit: str, quiet: bool) -> Any:
     # disable=None: off when stderr is not a terminal (logs, pipes)
     return tqdm(desc=desc, unit=unit, file=sys.stderr, leave=False, delay=PROGRESS_DELAY_S,
                 disable=None)  # fmt: skip
+
+
+def _progress(bar: Any) -> Callable[[int, int], None]:
+    """The ``progress(done, total)`` callback that moves ``bar`` (a no-op without a bar)."""
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.total = total
+            bar.n = done
+            bar.refresh()
+
+    return progress
 
 
 def _platform(name: str | None, file: Path | None) -> str | Path:
@@ -484,12 +496,7 @@ def optimal_speed(
         if workers is not None and workers < 1:
             _fail(f"--workers must be >= 1, got {workers}")
         bar = _bar("speeds", "flight", quiet)
-
-        def progress(done: int, total: int) -> None:
-            if bar is not None:
-                bar.total = total
-                bar.n = done
-                bar.refresh()
+        progress = _progress(bar)
 
         try:
             o = planner.optimal_speed(
@@ -673,12 +680,7 @@ def batch(
         bulk.check_output(output)
         table = bulk.read_missions(missions)
         bar = _bar("missions", "mission", quiet)
-
-        def progress(done: int, total: int) -> None:
-            if bar is not None:
-                bar.total = total
-                bar.n = done
-                bar.refresh()
+        progress = _progress(bar)
 
         try:
             answers = bulk.estimate_many(
