@@ -256,6 +256,12 @@ def tests_table(
     return table, stats
 
 
+def _at_label(g: pd.DataFrame, label: str, column: str) -> float:
+    """``column`` of the row of payload label ``label`` in ``g`` (NaN without one)."""
+    v = g.loc[g["_label"] == label, column]
+    return float(v.iloc[0]) if len(v) else float("nan")
+
+
 def paper_n_reading(summary: pd.DataFrame, paper_t2: Mapping[float, Any]) -> dict[str, Any]:
     """How the paper's n per payload reads on the data set: flights of each kind per payload."""
     kinds = ("route", "hover", "ground")
@@ -390,11 +396,8 @@ def baselines_table(
             "set": str(fs),
             "_fam": str(fam),
         }
-        for lab in labels:
-            v = g.loc[g["_label"] == lab, "mape_pct"]
-            row[f"p_{lab}"] = float(v.iloc[0]) if len(v) else float("nan")
-        n_all = g.loc[g["_label"] == "all", "n"]
-        row["n"] = float(n_all.iloc[0]) if len(n_all) else float("nan")
+        row.update({f"p_{lab}": _at_label(g, lab, "mape_pct") for lab in labels})
+        row["n"] = _at_label(g, "all", "n")
         rows.append(row)
     for i, r in enumerate(rows):
         r["family_cell"] = r["family"] if i == 0 or rows[i - 1]["family"] != r["family"] else ""
@@ -732,11 +735,8 @@ def sensitivity_table(
             "_analysis": str(analysis),
             "_value": str(value),
         }
-        for lab in labels:
-            v = g.loc[g["_label"] == lab, "mape_pct"]
-            row[f"p_{lab}"] = float(v.iloc[0]) if len(v) else float("nan")
-        bias = g.loc[g["_label"] == "all", "mean_error_pct"]
-        row["bias"] = float(bias.iloc[0]) if len(bias) else float("nan")
+        row.update({f"p_{lab}": _at_label(g, lab, "mape_pct") for lab in labels})
+        row["bias"] = _at_label(g, "all", "mean_error_pct")
         var = (
             variants[variants["variant"].astype(str) == str(value)]
             if analysis == "physics"
