@@ -75,6 +75,7 @@ MC_DRAWS = _table(
     "exp2_parameter_mc",
     "Platform-parameter Monte Carlo energy draws, long format (rule exp2_parameter_mc).",
     *_CASE,
+    _s("parameter_set"),
     _s("model", values=MODELS),
     Column("draw", "int", min=0),
     _f("speed_ms", 0.0, 200.0),

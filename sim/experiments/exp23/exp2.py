@@ -41,7 +41,7 @@ __all__ = [
 
 _NAN = float("nan")
 #: Columns of the Monte Carlo draws table (long format).
-MC_COLUMNS = ["platform", "payload_kg", "model", "draw", "speed_ms", "energy_wh"]
+MC_COLUMNS = ["platform", "parameter_set", "payload_kg", "model", "draw", "speed_ms", "energy_wh"]
 
 
 def _env(cfg: Mapping[str, Any]) -> tuple[Environment, float, float]:
@@ -53,8 +53,12 @@ def _env(cfg: Mapping[str, Any]) -> tuple[Environment, float, float]:
     return env, float(mission["distance_m"]), float(mission["altitude_m"])
 
 
-def parameter_mc_curves(sim: pd.DataFrame, cfg: Mapping[str, Any]) -> pd.DataFrame:
-    """Energy draws of the parameter Monte Carlo: one row per case, model, draw and speed."""
+def parameter_mc_curves(
+    sim: pd.DataFrame, cfg: Mapping[str, Any], parameter_set: str = "paper"
+) -> pd.DataFrame:
+    """Energy draws of the parameter Monte Carlo: one row per case, model, draw and speed,
+    labelled with the ``parameter_set`` whose closed-loop rows ``sim`` holds (the Monte Carlo
+    covers the paper set; the realistic set's uncertainty is its model-form spread)."""
     env, dist, height = _env(cfg)
     pmc = cfg["parameter_mc"]
     n_mc, seed = int(pmc["draws"]), int(pmc["seed"])
@@ -74,7 +78,10 @@ def parameter_mc_curves(sim: pd.DataFrame, cfg: Mapping[str, Any]) -> pd.DataFra
         )
         for model, curves in (("sim", sim_c), ("paper", paper_c)):
             for d, curve in enumerate(curves):
-                rows += [[platform, m, model, d, v, e] for v, e in zip(speeds, curve, strict=True)]
+                rows += [
+                    [platform, parameter_set, m, model, d, v, e]
+                    for v, e in zip(speeds, curve, strict=True)
+                ]
     return pd.DataFrame(rows, columns=MC_COLUMNS)
 
 
@@ -334,10 +341,6 @@ def exp2_tables(
     def fn(sub, c, with_paper, mc_draws=None, ext=None, beyond=None):
         return _set_tables(sub, c, paper_values, mc_draws, ext, with_paper, beyond)
 
-    if mc_draws is not None and "parameter_set" not in mc_draws:
-        # the parameter Monte Carlo covers the paper set only (rule exp2_parameter_mc); the
-        # realistic set's uncertainty is its model-form spread (``form``)
-        mc_draws = mc_draws.assign(parameter_set="paper")
     extra = {"mc_draws": mc_draws, "ext": ext, "beyond": beyond}
     out = per_set(sim, cfg, variant, fn, extra)
     t4 = out["table4"]
