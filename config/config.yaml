@@ -199,6 +199,9 @@ exp2:
     - {platform: iris, payloads_kg: [0.1, 0.3, 0.5]}
     - {platform: typhoon_h480, payloads_kg: [0.5, 1.0, 2.0]}
     - {platform: octocopter, payloads_kg: [0.5, 1.0, 2.0, 5.0]}
+    # The instrumented M100 of Experiment 1 with its own calibration (realistic set only: it is
+    # not one of the paper's platforms): the model's optimum on the vehicle that flew.
+    - {platform: m100_rodrigues, payloads_kg: [0.0, 0.25, 0.5], parameter_sets: [realistic]}
   speeds: {min_ms: 2.0, max_ms: 16.0, step_ms: 1.0}
   # Parameter sets flown by Experiments 2 and 3 (sim.experiments.exp23.points.PARAMETER_SETS):
   # paper = the platform files (Choi 2026's parameters); realistic = Experiment 1's M100
@@ -223,7 +226,11 @@ exp2:
         source: "3DR Iris+ bare airframe, NASA Ames 7x10 ft tunnel (Russell, Jung, Willink & Glasner 2016, Fig. 30, third-party digitisation)"
   # Closed-loop speeds above the grid (rule exp2_beyond), up to this fraction of each platform's
   # maximum level airspeed and at most max_ms, so that every optimum we report is interior.
-  speeds_beyond: {step_ms: 2.0, fraction_of_max: 0.9, max_ms: 40.0}
+  # Then, while a curve's lowest energy is still its fastest flown point, one more speed every
+  # extend_step_ms up to extend_fraction_of_max (an optimum still there is "at the flown limit").
+  # Experiment 3 flies the same above its grid in every scenario's wind (rule exp3_beyond).
+  speeds_beyond:
+    {step_ms: 2.0, fraction_of_max: 0.9, max_ms: 40.0, extend_step_ms: 1.0, extend_fraction_of_max: 0.97}
   # Every point is flown once with the pack's capacity x this (the paper ignores capacity);
   # feasibility with the real pack is decided by replaying it on the flown power
   # (sim/experiments/exp23/run.py).

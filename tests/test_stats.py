@@ -205,9 +205,11 @@ def test_spline_natural_close() -> None:
 def test_spline_boundary_minimum() -> None:
     # E = 100 - 3 v decreases over the whole range: the minimum is the last point, 16 m/s.
     res = st.spline_optimum(SPEEDS, 100.0 - 3.0 * SPEEDS)
-    assert not res.interior
+    assert not res.interior and res.limit == "highest flown speed"
     assert res.v_opt == pytest.approx(16.0)
     assert res.e_min == pytest.approx(52.0)
+    rising = st.spline_optimum(SPEEDS, 10.0 + SPEEDS)
+    assert not rising.interior and rising.limit == "lowest flown speed"
 
 
 def test_spline_excludes_infeasible_points() -> None:
@@ -216,9 +218,43 @@ def test_spline_excludes_infeasible_points() -> None:
     res = st.spline_optimum(SPEEDS, e)
     assert res.excluded_speeds == (15.0, 16.0)
     assert not res.gap_inside
-    assert res.v_opt == pytest.approx(8.3, abs=1e-6)
-    e[8] = np.inf  # 10 m/s infeasible too: the spline bridges a gap, and says so
-    assert st.spline_optimum(SPEEDS, e).gap_inside
+    assert res.v_opt == pytest.approx(8.3, abs=1e-6) and res.interior
+    e[10] = np.inf  # 12 m/s failed too: the curve is split there, no spline bridges it
+    split = st.spline_optimum(SPEEDS, e)
+    assert split.gap_inside and split.segment == (2.0, 11.0)
+    assert split.v_opt == pytest.approx(8.3, abs=1e-6) and split.interior
+
+
+def test_spline_never_bridges_a_failed_run() -> None:
+    # Falling energy up to 14 m/s, 15 and 16 failed, then a lower point at 17: the old spline
+    # through every finite point read an optimum between 14 and 17 across the failed runs.
+    v = np.arange(10.0, 18.0)
+    e = 100.0 - 2.0 * v
+    e[5:7] = np.nan
+    res = st.spline_optimum(v, e)
+    assert res.segment == (10.0, 14.0)  # the run holding the lowest flown energy (10..14)
+    assert not res.interior and res.limit == "next to a failed run at 15 m/s"
+    assert res.v_opt == pytest.approx(14.0)
+
+
+def test_interior_means_bracketed_by_flown_speeds() -> None:
+    # The spline dips between the last two points although the last flown point is the lowest
+    # but one: interior needs the lowest flown point to have flown neighbours on both sides.
+    v = np.array([18.0, 20.0, 22.0, 24.0])
+    e = np.array([230.0, 224.0, 221.0, 220.9])
+    assert not st.spline_optimum(v, e).interior
+    e2 = np.array([230.0, 224.0, 220.0, 221.0])
+    assert st.spline_optimum(v, e2).interior
+
+
+def test_spline_value_reads_one_flown_run_only() -> None:
+    e = parabola(SPEEDS)
+    e[6] = np.nan  # 8 m/s failed
+    assert math.isnan(st.spline_value(SPEEDS, e, 8.0))
+    assert math.isnan(st.spline_value(SPEEDS, e, 7.5))  # between a valid and a failed point
+    assert st.spline_value(SPEEDS, e, 12.5) == pytest.approx(parabola(np.array(12.5)), rel=1e-9)
+    assert math.isnan(st.spline_value(SPEEDS, e, 20.0))  # beyond the flown speeds
+    assert math.isnan(st.spline_value(SPEEDS, e, math.nan))
 
 
 def test_spline_bad_input() -> None:

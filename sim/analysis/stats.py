@@ -32,6 +32,7 @@ groups differ in mean energy.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
@@ -49,12 +50,15 @@ __all__ = [
     "TestResult",
     "TostResult",
     "bootstrap_ci",
+    "detectable_bias",
     "interval_summary",
+    "linear_trend",
     "mape",
     "margin_to_wh",
     "paired_ttest",
     "penalty_pct",
     "spline_optimum",
+    "spline_value",
     "table2",
     "tost_ind",
     "tost_paired",
@@ -325,10 +329,15 @@ def tost_ind(
 class SplineOptimum:
     """Minimum of a cubic spline through an energy-speed curve.
 
-    ``interior`` is False when the minimum sits on the first or last *valid* speed, i.e. the
-    curve has no interior optimum in the sampled range. ``excluded_speeds`` lists points dropped
-    because their energy was NaN/inf (infeasible); ``gap_inside`` is True when such a point lies
-    strictly between valid speeds (the spline then bridges a gap and the caller should say so).
+    The spline is drawn only through the contiguous run of valid points (finite energy) that
+    holds the lowest flown energy among the runs of at least ``SPLINE_MIN_SEGMENT`` points: a
+    failed point (NaN/inf energy) ends a run, and no curve is ever drawn across one.
+    ``interior`` is True only when that lowest point has valid flown
+    neighbours on both sides (the minimum is bracketed by flown speeds); otherwise ``limit``
+    says which end it sits at: ``"lowest flown speed"``, ``"highest flown speed"``, or
+    ``"next to a failed run at X m/s"``. ``excluded_speeds`` lists the failed points;
+    ``gap_inside`` is True when one lies strictly between valid speeds (the curve is then split
+    there).
     """
 
     v_opt: float
@@ -338,12 +347,31 @@ class SplineOptimum:
     excluded_speeds: tuple[float, ...]
     gap_inside: bool
     bc_type: str
+    limit: str = ""
+    segment: tuple[float, float] = (float("nan"), float("nan"))
 
 
 #: Number of points of the fine grid on which the spline minimum is first located.
 SPLINE_GRID_POINTS = 4001
 #: Absolute tolerance (m/s) of the bounded scalar refinement of the spline minimum.
 SPLINE_XATOL = 1e-10
+#: Fewest valid points of the curve, and of the run holding the minimum, for a spline optimum.
+SPLINE_MIN_POINTS = 4
+SPLINE_MIN_SEGMENT = 3
+
+
+def _valid_runs(ok: np.ndarray) -> list[tuple[int, int]]:
+    """(start, stop) index ranges of the contiguous runs of True in ``ok``."""
+    runs, start = [], None
+    for i, flag in enumerate(ok):
+        if flag and start is None:
+            start = i
+        elif not flag and start is not None:
+            runs.append((start, i))
+            start = None
+    if start is not None:
+        runs.append((start, len(ok)))
+    return runs
 
 
 def spline_optimum(
@@ -354,12 +382,13 @@ def spline_optimum(
     """Energy-optimal speed from a cubic spline through ``(speeds, energies)``.
 
     ``scipy.interpolate.CubicSpline`` (``bc_type`` "not-a-knot", the default, or "natural")
-    through the valid points; the minimum is located on a grid of ``SPLINE_GRID_POINTS`` points
-    over the valid speed range and refined with ``scipy.optimize.minimize_scalar`` (bounded) on
-    the two neighbouring grid cells. Points whose energy is NaN/inf (infeasible) are excluded and
-    reported. Raises ``ValueError`` on fewer than 4 valid points, duplicate speeds, non-finite
-    speeds or mismatched lengths. A not-a-knot spline reproduces any cubic exactly, so a sampled
-    parabola returns its vertex to rounding error.
+    through the contiguous run of valid points holding the lowest flown energy (class
+    docstring); the minimum is located on a grid of ``SPLINE_GRID_POINTS`` points over that run
+    and refined with ``scipy.optimize.minimize_scalar`` (bounded) on the two neighbouring grid
+    cells. Raises ``ValueError`` on fewer than ``SPLINE_MIN_POINTS`` valid points in all or
+    ``SPLINE_MIN_SEGMENT`` in that run, duplicate speeds, non-finite speeds or mismatched
+    lengths. A not-a-knot spline reproduces any cubic exactly, so a sampled parabola returns
+    its vertex to rounding error.
     """
     v = np.asarray(speeds, dtype=float)
     e = np.asarray(energies, dtype=float)
@@ -374,23 +403,40 @@ def spline_optimum(
     if np.any(np.diff(v) == 0):
         raise ValueError(f"duplicate speeds: {np.unique(v[1:][np.diff(v) == 0]).tolist()}")
     ok = np.isfinite(e)
-    if ok.sum() < 4:
+    if ok.sum() < SPLINE_MIN_POINTS:
         raise ValueError(
-            f"spline optimum needs at least 4 valid (finite-energy) points, got {int(ok.sum())} "
-            f"of {v.size}"
+            f"spline optimum needs at least {SPLINE_MIN_POINTS} valid (finite-energy) points, "
+            f"got {int(ok.sum())} of {v.size}"
         )
     excluded = tuple(float(s) for s in v[~ok])
-    vv, ee = v[ok], e[ok]
-    gap_inside = bool(np.any((v[~ok] > vv[0]) & (v[~ok] < vv[-1])))
+    valid_v = v[ok]
+    gap_inside = bool(np.any((v[~ok] > valid_v[0]) & (v[~ok] < valid_v[-1])))
+    runs = [(a, b) for a, b in _valid_runs(ok) if b - a >= SPLINE_MIN_SEGMENT]
+    if not runs:
+        raise ValueError(
+            f"no run of {SPLINE_MIN_SEGMENT} consecutive valid points between failed ones"
+        )
+    lo, hi = min(runs, key=lambda r: float(np.min(e[r[0] : r[1]])))
+    i_low = lo + int(np.argmin(e[lo:hi]))
+    vv, ee = v[lo:hi], e[lo:hi]
+    if lo < i_low < hi - 1:
+        limit = ""
+    elif i_low == lo:
+        limit = f"next to a failed run at {v[lo - 1]:g} m/s" if lo > 0 else "lowest flown speed"
+    else:
+        limit = f"next to a failed run at {v[hi]:g} m/s" if hi < v.size else "highest flown speed"
+    interior = not limit
     spline = interpolate.CubicSpline(vv, ee, bc_type=bc_type)
     grid = np.linspace(vv[0], vv[-1], SPLINE_GRID_POINTS)
     vals = spline(grid)
     i = int(np.argmin(vals))
+    seg = (float(vv[0]), float(vv[-1]))
     if i == 0 or i == grid.size - 1:
         v_opt = float(grid[i])
         return SplineOptimum(
-            v_opt, float(spline(v_opt)), False, int(vv.size), excluded, gap_inside, bc_type
-        )
+            v_opt, float(spline(v_opt)), False, int(vv.size), excluded, gap_inside, bc_type,
+            limit or "spline minimum at the end of the flown run", seg,
+        )  # fmt: skip
     res = optimize.minimize_scalar(
         lambda x: float(spline(x)),
         bounds=(float(grid[i - 1]), float(grid[i + 1])),
@@ -399,8 +445,28 @@ def spline_optimum(
     )
     v_opt = float(res.x) if res.fun <= vals[i] else float(grid[i])
     return SplineOptimum(
-        v_opt, float(spline(v_opt)), True, int(vv.size), excluded, gap_inside, bc_type
-    )
+        v_opt, float(spline(v_opt)), interior, int(vv.size), excluded, gap_inside, bc_type, limit,
+        seg,
+    )  # fmt: skip
+
+
+def spline_value(speeds: ArrayLike, energies: ArrayLike, at: float) -> float:
+    """The cubic spline of the valid run of ``(speeds, energies)`` that contains ``at``, there.
+
+    NaN when ``at`` is not finite or not inside a run of at least ``SPLINE_MIN_SEGMENT`` valid
+    (finite-energy) points: no value is ever read across a failed point or beyond the flown
+    speeds.
+    """
+    v = np.asarray(speeds, dtype=float)
+    e = np.asarray(energies, dtype=float)
+    order = np.argsort(v, kind="stable")
+    v, e = v[order], e[order]
+    if not math.isfinite(at):
+        return float("nan")
+    for a, b in _valid_runs(np.isfinite(e)):
+        if b - a >= SPLINE_MIN_SEGMENT and v[a] - 1e-9 <= at <= v[b - 1] + 1e-9:
+            return float(interpolate.CubicSpline(v[a:b], e[a:b])(at))
+    return float("nan")
 
 
 # --------------------------------------------------------------------------- penalties, MC
@@ -455,6 +521,55 @@ def _group_seed(seed: int, key: object) -> int:
     return int(np.random.SeedSequence([int(seed), *digest]).generate_state(1)[0])
 
 
+def linear_trend(x: ArrayLike, y: ArrayLike, level: float = 0.95) -> dict[str, float]:
+    """Least-squares line of ``y`` on ``x`` over the finite pairs: ``slope`` with its
+    ``level`` confidence interval (``slope_lo``, ``slope_hi``; Student t on n - 2 degrees of
+    freedom), ``intercept``, Pearson ``r``, the two-sided ``p`` of a zero slope and ``n``.
+
+    Raises:
+        ValueError: fewer than three finite pairs or a constant ``x``.
+    """
+    xa = np.asarray(pd.to_numeric(pd.Series(np.asarray(x)), errors="coerce"), dtype=float)
+    ya = np.asarray(pd.to_numeric(pd.Series(np.asarray(y)), errors="coerce"), dtype=float)
+    if xa.shape != ya.shape:
+        raise ValueError(f"linear_trend: x and y differ in length ({xa.size}, {ya.size})")
+    ok = np.isfinite(xa) & np.isfinite(ya)
+    xa, ya = xa[ok], ya[ok]
+    if xa.size < 3 or np.unique(xa).size < 2:
+        raise ValueError(f"linear_trend needs 3+ finite pairs and a varying x, got {xa.size}")
+    res = sps.linregress(xa, ya)
+    half = float(sps.t.ppf(0.5 + level / 2.0, xa.size - 2)) * float(res.stderr)
+    return {
+        "slope": float(res.slope),
+        "slope_lo": float(res.slope) - half,
+        "slope_hi": float(res.slope) + half,
+        "intercept": float(res.intercept),
+        "r": float(res.rvalue),
+        "p": float(res.pvalue),
+        "n": int(xa.size),
+    }
+
+
+#: Power at which :func:`detectable_bias` is quoted (the conventional 80 %).
+DEFAULT_POWER = 0.8
+
+
+def detectable_bias(
+    sd_diff: float, n: int, alpha: float = DEFAULT_ALPHA, power: float = DEFAULT_POWER
+) -> float:
+    """Smallest mean difference (in the units of ``sd_diff``) that the two-sided paired t-test on
+    ``n`` pairs detects with probability ``power`` at level ``alpha`` (noncentral t,
+    statsmodels ``TTestPower``); NaN for fewer than 2 pairs or no spread."""
+    if n < 2 or not math.isfinite(sd_diff) or sd_diff <= 0.0:
+        return float("nan")
+    from statsmodels.stats.power import TTestPower
+
+    d = TTestPower().solve_power(
+        effect_size=None, nobs=n, alpha=alpha, power=power, alternative="two-sided"
+    )
+    return float(d) * sd_diff
+
+
 def table2(
     frame: pd.DataFrame,
     margin: float = DEFAULT_MARGIN_PCT,
@@ -474,7 +589,10 @@ def table2(
     ``level`` of Eq. (2), flights resampled in pairs, seed derived from the group key),
     ``mean_real_wh, mean_sim_wh, sd_real_wh`` (ddof=1), ``mean_diff_wh`` (real - sim),
     ``paired_t, paired_p, welch_t, welch_p, tost_margin_wh, tost_p, tost_verdict`` (paired TOST
-    at ``margin`` ``margin_unit``), ``note``. Groups with fewer than ``min_n_tests`` flights get
+    at ``margin`` ``margin_unit``), ``sd_diff_wh`` (spread of the paired differences),
+    ``detectable_bias_wh`` / ``_pct`` (the bias the paired t-test detects with
+    :data:`DEFAULT_POWER` at ``alpha``, :func:`detectable_bias`; in % of the mean real energy),
+    ``note``. Groups with fewer than ``min_n_tests`` flights get
     NaN for the interval and the tests, with a note saying so.
     """
     missing = [c for c in (group_col, real_col, sim_col) if c not in frame.columns]
@@ -493,6 +611,7 @@ def table2(
             mean_sim_wh=float(s.mean()),
             sd_real_wh=float(r.std(ddof=1)) if r.size > 1 else nan,
             mean_diff_wh=float(np.mean(r - s)),
+            sd_diff_wh=float(np.std(r - s, ddof=1)) if r.size > 1 else nan,
         )
         if r.size < min_n_tests:
             row.update(
@@ -526,6 +645,9 @@ def table2(
                 tost_verdict=tt.verdict,
                 note="",
             )
+        bias = detectable_bias(float(row["sd_diff_wh"]), int(r.size), alpha) if (
+            r.size >= min_n_tests) else nan  # fmt: skip
+        row.update(detectable_bias_wh=bias, detectable_bias_pct=100.0 * bias / float(r.mean()))
         rows.append(row)
     cols = [
         group_col,
@@ -544,6 +666,9 @@ def table2(
         "tost_margin_wh",
         "tost_p",
         "tost_verdict",
+        "sd_diff_wh",
+        "detectable_bias_wh",
+        "detectable_bias_pct",
         "note",
     ]
     out = pd.DataFrame(rows)[cols]

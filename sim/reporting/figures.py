@@ -28,7 +28,7 @@ class Figure:
     svg: Path
     png: Path
     alt: str = ""
-    number: int = 0
+    number: int | str = 0
     width_cm: float = 0.0
     kind: str = field(default="figure", init=False)
 

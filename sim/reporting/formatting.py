@@ -226,11 +226,13 @@ class Table:
     columns: Sequence[Column]
     rows: Sequence[Mapping[str, Any]]
     notes: str = ""
-    number: int = 0
+    number: int | str = 0
     #: extra CSS classes of the table's wrapper: ``small`` (smaller type, for wide tables)
     css_class: str = ""
     #: lines printed under the notes, each on its own line in monospace (full hashes etc.)
     mono_notes: Sequence[str] = ()
+    #: the result file(s) the rows come from (printed under the table)
+    source: str = ""
     kind: str = field(default="table", init=False)
 
     #: Tables with at most this many columns are set at their natural width, not the text width.

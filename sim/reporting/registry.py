@@ -1,17 +1,19 @@
-"""The registry of report sections.
+"""The registry of report sections, for the two documents: the report and its supplement.
 
-A section is a :class:`Section`: a key, a title, a position (``order``), a Jinja2 partial under
-``report/``, a function from the configuration to the files it needs (``inputs``), and a function
-that turns those files into template variables (``build``). Sections are discovered automatically:
-every module in :mod:`sim.reporting.sections` that defines ``SECTION`` (or ``SECTIONS``) is part
-of the report, ordered by ``order``. The Snakemake rule ``report`` declares the union of all
-sections' inputs, so adding a section module adds its files to the DAG as well.
+A section is a :class:`Section`: a key, a title, the document it belongs to (``main`` or
+``supplement``), a position (``order``), a Jinja2 partial under ``report/``, a function from the
+configuration to the files it needs (``inputs``), and a function that turns those files into
+template variables (``build``). Sections are discovered automatically: every module in
+:mod:`sim.reporting.sections` that defines ``SECTION`` (or ``SECTIONS``) is part of a document,
+ordered by ``order``. The Snakemake rule ``report`` declares the union of all sections' inputs,
+so adding a section module adds its files to the DAG as well.
 
-Reserved positions (:data:`RESERVED_ORDERS`, enforced), so that sections added later land in
-the right place: 10 ``data`` (real flights), 20 ``methods``, 30 ``exp1_validation`` (Experiment 1,
-validation against the real flights), 40 ``paper_equations`` (the paper's equations against the
-paper's numbers), 50 ``exp2_optimal_speed``, 60 ``exp3_environment``, 80 ``discussion``,
-90 ``provenance``, 99 ``references``.
+``build`` selects and shapes: it reads its declared inputs, registers numbered tables (rows of
+result files formatted by columns) and figures, and returns the variables its partial needs.
+It computes no statistics and builds no sentences: numbers quoted in the text come from the
+quoted-numbers files (:mod:`sim.reporting.quoted`, ``q("key")`` in templates), and every caption,
+note and sentence is written in the partial (``report/main/*.html.j2``,
+``report/supplement/*.html.j2``).
 """
 
 from __future__ import annotations
@@ -29,20 +31,10 @@ from sim.reporting.figures import Figure
 from sim.reporting.formatting import Column, Table
 from sim.reporting.inputs import ReportInputError, read_csv, read_json
 
-#: Positions in the document reserved for sections: order -> key. A section that takes one of
-#: these positions must use its key (so that, e.g., Experiment 1 cannot land where Experiment 2
-#: belongs); other orders are free for additional sections.
-RESERVED_ORDERS: dict[int, str] = {
-    10: "data",
-    20: "methods",
-    30: "exp1_validation",
-    40: "paper_equations",
-    50: "exp2_optimal_speed",
-    60: "exp3_environment",
-    80: "discussion",
-    90: "provenance",
-    99: "references",
-}
+#: The two documents: the report (at most ~20 pages) and its supplement (tables "S1", ...).
+DOCUMENTS: tuple[str, ...] = ("main", "supplement")
+#: Number prefix of each document's figures and tables.
+PREFIX = {"main": "", "supplement": "S"}
 
 
 class RegistryError(RuntimeError):
@@ -55,7 +47,7 @@ BuildFn = Callable[["BuildContext"], dict[str, Any]]
 
 @dataclass(frozen=True)
 class Section:
-    """One section of the report.
+    """One section of a document.
 
     ``inputs(config)`` returns ``{name: path}`` with paths relative to the project root; only these
     files may be read by ``build`` (through the :class:`BuildContext` readers), and the ``report``
@@ -69,6 +61,11 @@ class Section:
     build: BuildFn
     inputs: InputsFn = field(default=lambda config: {})
     numbered: bool = True
+    document: str = "main"
+
+    def __post_init__(self) -> None:
+        if self.document not in DOCUMENTS:
+            raise RegistryError(f"section {self.key!r}: document must be one of {DOCUMENTS}")
 
     def input_paths(self, config: Mapping[str, Any]) -> dict[str, str]:
         """The declared inputs, checked to be a mapping of names to path strings."""
@@ -100,30 +97,29 @@ def figure_inputs(name: str, stem: str) -> dict[str, str]:
 
 @dataclass
 class Numbering:
-    """Document-wide numbering of figures and tables, and the abstract's sentences."""
+    """Numbering of figures and tables of both documents (``Table 3``, ``Table S3``)."""
 
-    figures: list[Figure] = field(default_factory=list)
-    tables: list[Table] = field(default_factory=list)
-    labels: dict[str, Figure | Table] = field(default_factory=dict)
-    summary: list[tuple[str, str]] = field(default_factory=list)
+    figures: dict[str, list[Figure]] = field(default_factory=lambda: {d: [] for d in DOCUMENTS})
+    tables: dict[str, list[Table]] = field(default_factory=lambda: {d: [] for d in DOCUMENTS})
+    labels: dict[str, tuple[str, Figure | Table]] = field(default_factory=dict)
     meta: dict[str, Any] = field(default_factory=dict)
 
-    def add(self, item: Figure | Table) -> None:
-        """Register a figure or table under its label and give it the next number."""
+    def add(self, item: Figure | Table, document: str = "main") -> None:
+        """Register a figure or table of ``document`` under its label; give it the next number."""
         if item.label in self.labels:
             raise RegistryError(f"duplicate figure/table label {item.label!r}")
-        target = self.figures if isinstance(item, Figure) else self.tables
+        target = (self.figures if isinstance(item, Figure) else self.tables)[document]
         target.append(item)
-        item.number = len(target)
-        self.labels[item.label] = item
+        item.number = f"{PREFIX[document]}{len(target)}"
+        self.labels[item.label] = (document, item)
 
     def ref(self, label: str, *, cap: bool = False) -> str:
-        """``"our Figure 2"`` / ``"our Table 1"`` (``cap``: ``"Our ..."``, to open a sentence)
+        """``"our Figure 2"`` / ``"our Table S4"`` (``cap``: ``"Our ..."``, to open a sentence)
         for a registered label; raises for an unknown one. Our numbers collide with the paper's
         (its Tables 2-4, Figures 1-3), so every reference says whose it is: ours through this
         function, the paper's through :func:`paper_ref`."""
         try:
-            item = self.labels[label]
+            _doc, item = self.labels[label]
         except KeyError as exc:
             raise RegistryError(f"reference to unknown figure/table label {label!r}") from exc
         kind = "Figure" if isinstance(item, Figure) else "Table"
@@ -146,6 +142,7 @@ class BuildContext:
     numbering: Numbering
     text_width_cm: float
     min_png_dpi: float
+    labels: Any = None
 
     def path(self, name: str) -> Path:
         """The path of declared input ``name``; raises if the section did not declare it."""
@@ -167,64 +164,57 @@ class BuildContext:
         """Read declared JSON input ``name`` (checked: non-empty, parseable, keys present)."""
         return read_json(self.path(name), required_keys)
 
-    def figure(self, label: str, name: str, caption: str, alt: str = "") -> Figure:
-        """A numbered figure from declared inputs ``<name>.svg`` and ``<name>.png``."""
+    def figure(self, label: str, name: str, alt: str = "") -> Figure:
+        """A numbered figure from declared inputs ``<name>.svg`` and ``<name>.png`` (its caption
+        is written in the section's partial)."""
         fig = Figure(
             label=label,
-            caption=caption,
+            caption="",
             svg=self.path(f"{name}.svg"),
             png=self.path(f"{name}.png"),
-            alt=alt or caption.split(".")[0],
+            alt=alt or label,
         )
         fig.check(self.text_width_cm, self.min_png_dpi)
-        self.numbering.add(fig)
+        self.numbering.add(fig, self.section.document)
         return fig
 
     def table(
         self,
         label: str,
-        caption: str,
         columns: Iterable[Column],
         rows: Iterable[Mapping[str, Any]],
-        notes: str = "",
         *,
         css_class: str = "",
         mono_notes: Iterable[str] = (),
+        source: str = "",
     ) -> Table:
-        """A numbered table; cells are formatted by the columns' formatters. ``css_class``:
-        ``"small"`` for a wide table (smaller type); ``mono_notes``: monospace lines under the
-        notes (e.g. full hashes shown truncated in the cells)."""
+        """A numbered table; cells are formatted by the columns' formatters (caption and notes
+        are written in the section's partial). ``css_class``: ``"small"`` for a wide table;
+        ``mono_notes``: monospace lines under the notes (e.g. full hashes); ``source``: the
+        result file(s) the rows come from (printed under the table)."""
         tab = Table(
             label=label,
-            caption=caption,
+            caption="",
             columns=list(columns),
             rows=list(rows),
-            notes=notes,
             css_class=css_class,
             mono_notes=tuple(mono_notes),
+            source=source,
         )
-        self.numbering.add(tab)
+        self.numbering.add(tab, self.section.document)
         return tab
 
     def ref(self, label: str, *, cap: bool = False) -> str:
-        """``"our Table 2"`` for a figure or table created earlier (for captions and sentences)."""
+        """``"our Table 2"`` for a figure or table created earlier."""
         return self.numbering.ref(label, cap=cap)
-
-    def paper_ref(self, kind: str, number: int | str, *, cap: bool = False) -> str:
-        """``"the paper's Table 2"`` (:func:`paper_ref`)."""
-        return paper_ref(kind, number, cap=cap)
 
     def set_meta(self, key: str, value: Any) -> None:
         """Document-level metadata shown in the title block (e.g. ``git``, ``generated_utc``)."""
         self.numbering.meta[key] = value
 
-    def summarise(self, sentence: str) -> None:
-        """Add a sentence (generated from numbers) to the abstract."""
-        self.numbering.summary.append((self.section.key, sentence))
-
 
 def discover_sections(package: str = "sim.reporting.sections") -> list[Section]:
-    """All sections defined in the modules of ``package``, sorted by ``order``."""
+    """All sections defined in the modules of ``package``, sorted by document and ``order``."""
     pkg = importlib.import_module(package)
     found: list[Section] = []
     for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name):
@@ -239,18 +229,15 @@ def discover_sections(package: str = "sim.reporting.sections") -> list[Section]:
                 raise RegistryError(f"{module.__name__}: SECTION(S) must hold Section objects")
         found.extend(declared)
     keys = [s.key for s in found]
-    orders = [s.order for s in found]
-    for what, values in (("key", keys), ("order", orders)):
-        dupes = sorted({v for v in values if values.count(v) > 1})
+    dupes = sorted({k for k in keys if keys.count(k) > 1})
+    if dupes:
+        raise RegistryError(f"duplicate section key(s): {dupes}")
+    for doc in DOCUMENTS:
+        orders = [s.order for s in found if s.document == doc]
+        dupes = sorted({o for o in orders if orders.count(o) > 1})
         if dupes:
-            raise RegistryError(f"duplicate section {what}(s): {dupes}")
-    for s in found:
-        reserved = RESERVED_ORDERS.get(s.order)
-        if reserved is not None and reserved != s.key:
-            raise RegistryError(
-                f"section {s.key!r} takes order {s.order}, which is reserved for {reserved!r}"
-            )
-    return sorted(found, key=lambda s: s.order)
+            raise RegistryError(f"duplicate section order(s) in the {doc} document: {dupes}")
+    return sorted(found, key=lambda s: (DOCUMENTS.index(s.document), s.order))
 
 
 def report_inputs(

@@ -1,4 +1,5 @@
-"""Render the report: sections -> HTML (screen, SVG figures) and PDF (weasyprint, PNG figures).
+"""Render the report and its supplement: sections -> HTML (screen, SVG figures) and PDF
+(weasyprint, PNG figures).
 
 The HTML is self-contained (CSS inline, figures as data URIs) so that it can be published as a CI
 artefact on its own. Both outputs are written atomically (temporary file + ``os.replace``).
@@ -11,7 +12,7 @@ import os
 import re
 import tempfile
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +22,10 @@ from markupsafe import Markup
 
 from sim.reporting.formatting import FILTERS
 from sim.reporting.inputs import ReportInputError
+from sim.reporting.labels import Labels
+from sim.reporting.quoted import QuotedStore
 from sim.reporting.registry import (
+    DOCUMENTS,
     BuildContext,
     Numbering,
     RegistryError,
@@ -46,6 +50,9 @@ class RenderedReport:
     sections: list[str]
     n_figures: int
     n_tables: int
+    quoted_used: list[str] = field(default_factory=list)
+    supplement_html: Path | None = None
+    supplement_pdf: Path | None = None
 
 
 class Bibliography:
@@ -104,10 +111,33 @@ def report_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     return rep
 
 
+#: The quoted-numbers files the text draws on (``q("key")``), relative to ``paths.results``.
+QUOTED_FILES: tuple[str, ...] = (
+    "data/quoted.csv",
+    "exp1/quoted.csv",
+    "exp2/quoted.csv",
+    "exp3/quoted.csv",
+    "discussion/quoted.csv",
+)
+LABELS_FILE = "report/labels.yaml"
+
+
+def quoted_paths(config: Mapping[str, Any]) -> dict[str, str]:
+    """The quoted-numbers files as report inputs (``{name: path}``)."""
+    res = config["paths"]["results"]
+    return {f"quoted_{Path(f).parent.name}": f"{res}/{f}" for f in QUOTED_FILES}
+
+
 def build_sections(
-    config: Mapping[str, Any], root: Path, sections: Sequence[Section], settings: Mapping[str, Any]
+    config: Mapping[str, Any],
+    root: Path,
+    sections: Sequence[Section],
+    settings: Mapping[str, Any],
+    labels: Labels | None = None,
 ) -> tuple[list[tuple[Section, dict[str, Any]]], Numbering]:
-    """Check every section's inputs (all missing files reported at once), then build each."""
+    """Check every section's inputs (all missing files reported at once), then build each, the
+    report's sections first and the supplement's after (both numberings are known before any
+    text is rendered, so either document can refer to the other's tables)."""
     problems = []
     resolved: dict[str, dict[str, Path]] = {}
     for s in sections:
@@ -128,24 +158,25 @@ def build_sections(
             numbering=numbering,
             text_width_cm=settings["text_width_cm"],
             min_png_dpi=settings["min_png_dpi"],
+            labels=labels,
         )
         built.append((s, s.build(ctx)))
     return built, numbering
 
 
-def _check_numbering_order(html: str, numbering: Numbering) -> None:
+def _check_numbering_order(html: str, numbering: Numbering, document: str) -> None:
     """Figures and tables are numbered when a section creates them; check that this is also
     the order in which they appear in the document, and that each appears exactly once."""
     for kind, items, pattern in (
-        ("figure", numbering.figures, r'<figure id="([^"]+)"'),
-        ("table", numbering.tables, r'<div class="table-wrap[^"]*" id="([^"]+)"'),
+        ("figure", numbering.figures[document], r'<figure id="([^"]+)"'),
+        ("table", numbering.tables[document], r'<div class="table-wrap[^"]*" id="([^"]+)"'),
     ):
         placed = re.findall(pattern, html)
         expected = [item.label for item in items]
         if placed != expected:
             raise RegistryError(
-                f"{kind}s must appear once each, in the order they were created; created "
-                f"{expected}, placed {placed}"
+                f"{document}: {kind}s must appear once each, in the order they were created; "
+                f"created {expected}, placed {placed}"
             )
 
 
@@ -162,48 +193,61 @@ def _environment(templates: Path) -> jinja2.Environment:
     return env
 
 
+@dataclass
+class RenderState:
+    """What the templates share across both documents: numbering, citations, quoted numbers."""
+
+    numbering: Numbering
+    quoted: QuotedStore
+    labels: Labels
+    bibliography: dict[str, Bibliography]
+
+
 def render_html(
     config: Mapping[str, Any],
-    root: Path,
     built: Iterable[tuple[Section, dict[str, Any]]],
-    numbering: Numbering,
+    state: RenderState,
     settings: Mapping[str, Any],
     templates: Path,
     medium: str,
+    document: str = "main",
 ) -> str:
-    """Render the whole document for ``medium`` ("screen": SVG figures; "print": PNG figures)."""
+    """Render one document for ``medium`` ("screen": SVG figures; "print": PNG figures)."""
     if medium not in MEDIA:
         raise ValueError(f"medium must be one of {MEDIA}, got {medium!r}")
     env = _environment(templates)
-    bib_path = templates / "bibliography.yaml"
-    bib = Bibliography(yaml.safe_load(bib_path.read_text(encoding="utf-8")) or {})
+    bib = state.bibliography[document]
+    bib.order.clear()
+    numbering = state.numbering
     common = {
         "config": config,
         "settings": settings,
         "medium": medium,
+        "document": document,
         "ref": numbering.ref,
         "Ref": numbering.ref_cap,
         "paper_ref": paper_ref,
         "cite": bib.cite,
         "bibliography": bib,
-        "figures": numbering.figures,
-        "tables": numbering.tables,
+        "q": state.quoted,
+        "qv": state.quoted.value,
+        "qt": state.quoted.text,
+        "label": state.labels,
+        "mark": state.labels.mark,
     }
     parts = []
     for s, variables in built:
+        if s.document != document:
+            continue
         clash = set(variables) & set(common)
         if clash:
             raise RegistryError(f"section {s.key!r} overrides reserved template names {clash}")
         html = env.get_template(s.template).render(**common, **variables, section=s)
         parts.append((s, Markup(html)))
-    _check_numbering_order("".join(html for _s, html in parts), numbering)
-    css = env.get_template("style.css.j2").render(settings=settings)
+    _check_numbering_order("".join(html for _s, html in parts), numbering, document)
+    css = env.get_template("style.css.j2").render(settings=settings, document=document)
     return env.get_template("base.html.j2").render(
-        **common,
-        css=Markup(css),
-        sections=parts,
-        abstract=[sentence for _key, sentence in numbering.summary],
-        meta=numbering.meta,
+        **common, css=Markup(css), sections=parts, meta=numbering.meta
     )
 
 
@@ -213,37 +257,53 @@ def render_report(
     root: str | Path,
     html_out: str | Path,
     pdf_out: str | Path | None,
+    supplement_html_out: str | Path | None = None,
+    supplement_pdf_out: str | Path | None = None,
     templates: str | Path | None = None,
     sections: Sequence[Section] | None = None,
 ) -> RenderedReport:
-    """Build every section from its declared inputs and write the HTML and (optionally) the PDF.
+    """Build every section from its declared inputs and write the report's HTML and PDF (and,
+    when given, the supplement's).
 
     ``root`` is the project root that input paths are relative to. Raises
     :class:`ReportInputError` naming the file when an input is missing or unreadable.
     """
     root = Path(root).resolve()
     templates = Path(templates) if templates else root / "report"
-    sections = sorted(discover_sections() if sections is None else sections, key=lambda s: s.order)
+    sections = list(discover_sections() if sections is None else sections)
     settings = report_settings(config)
-    built, numbering = build_sections(config, root, sections, settings)
-    screen = render_html(config, root, built, numbering, settings, templates, "screen")
-    html_path = Path(html_out)
-    _write_atomic(html_path, screen.encode("utf-8"))
-    pdf_path = None
-    if pdf_out is not None:
-        import weasyprint  # imported lazily: needs pango, only for the PDF
+    labels = Labels(templates / "labels.yaml")
+    built, numbering = build_sections(config, root, sections, settings, labels)
+    quoted = QuotedStore([root / p for p in quoted_paths(config).values()])
+    bib_entries = yaml.safe_load((templates / "bibliography.yaml").read_text(encoding="utf-8"))
+    state = RenderState(
+        numbering, quoted, labels, {d: Bibliography(bib_entries or {}) for d in DOCUMENTS}
+    )
+    outputs = [("main", html_out, pdf_out)]
+    if supplement_html_out is not None:
+        outputs.append(("supplement", supplement_html_out, supplement_pdf_out))
+    written: dict[str, Path] = {}
+    for document, h_out, p_out in outputs:
+        screen = render_html(config, built, state, settings, templates, "screen", document)
+        _write_atomic(Path(h_out), screen.encode("utf-8"))
+        written[f"{document}_html"] = Path(h_out)
+        if p_out is not None:
+            import weasyprint  # imported lazily: needs pango, only for the PDF
 
-        logging.getLogger("weasyprint").setLevel(logging.WARNING)
-        logging.getLogger("fontTools").setLevel(logging.WARNING)
+            logging.getLogger("weasyprint").setLevel(logging.WARNING)
+            logging.getLogger("fontTools").setLevel(logging.WARNING)
 
-        printed = render_html(config, root, built, numbering, settings, templates, "print")
-        pdf_bytes = weasyprint.HTML(string=printed, base_url=str(root)).write_pdf()
-        pdf_path = Path(pdf_out)
-        _write_atomic(pdf_path, pdf_bytes)
+            printed = render_html(config, built, state, settings, templates, "print", document)
+            pdf_bytes = weasyprint.HTML(string=printed, base_url=str(root)).write_pdf()
+            _write_atomic(Path(p_out), pdf_bytes)
+            written[f"{document}_pdf"] = Path(p_out)
     return RenderedReport(
-        html=html_path,
-        pdf=pdf_path,
+        html=written["main_html"],
+        pdf=written.get("main_pdf"),
         sections=[s.key for s in sections],
-        n_figures=len(numbering.figures),
-        n_tables=len(numbering.tables),
+        n_figures=sum(len(v) for v in numbering.figures.values()),
+        n_tables=sum(len(v) for v in numbering.tables.values()),
+        quoted_used=sorted(quoted.used),
+        supplement_html=written.get("supplement_html"),
+        supplement_pdf=written.get("supplement_pdf"),
     )

@@ -37,6 +37,14 @@ _OUTCOME = (
     _s("battery"),
 )
 _OPT = (_f("v_opt_ms", 0.0, null=True), _f("e_min_wh", null=True), _b("interior"))
+#: The evidence class of every row (sim.experiments.exp23.evidence): arithmetic of the paper's
+#: equations, our model inside the validated envelope, or an extrapolation (and of what).
+EVIDENCE_CLASSES = ("arithmetic", "inside", "extrapolated", "n/a")
+_EVIDENCE = (
+    _s("evidence", values=EVIDENCE_CLASSES),
+    _s("evidence_detail", null=True),
+    _s("evidence_outside", null=True),
+)
 
 
 def _table(
@@ -104,6 +112,7 @@ SPEED_CURVES = _table(
     *_CASE,
     _f("speed_ms", 0.0, 200.0),
     _s("model", values=MODELS),
+    *_EVIDENCE,
     _f("energy_wh", null=True),
     *_OUTCOME,
     _f("rho_kgm3", 0.0, 5.0),
@@ -116,6 +125,7 @@ TABLE4 = _table(
     "Energy-optimal cruise speed per case and model (results/exp2/table4.csv, Choi 2026 Table 4).",
     *_CASE,
     _s("model", values=MODELS),
+    *_EVIDENCE,
     *_OPT,
     _b("feasible_at_opt"),
     _s("note", null=True),
@@ -155,6 +165,7 @@ TABLE3 = _table(
     *_CASE,
     _s("scenario"),
     _s("model", values=MODELS),
+    *_EVIDENCE,
     _f("rho_kgm3", 0.0, 5.0),
     _f("v_base_opt_ms", 0.0, null=True),
     _f("energy_wh", null=True),

@@ -127,6 +127,25 @@ rule data_figures:
         "../scripts/data_figures.py"
 
 
+rule data_quoted:
+    input:
+        summary=rules.prepare_flights.output.summary,
+        floor=rules.empirical_floor.output.json,
+        wind=rules.wind_convention.output.json,
+    output:
+        quoted=f"{RESULTS}/data/quoted.csv",
+    params:
+        exclude_flags=config["data"]["floor"]["exclude_flags"],
+    log:
+        f"{LOGS}/data/data_quoted.log",
+    benchmark:
+        f"{LOGS}/benchmarks/data_quoted.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/data_quoted.py"
+
+
 rule data:
     input:
         rules.download.output,
@@ -135,3 +154,4 @@ rule data:
         rules.wind_convention.output,
         rules.empirical_floor.output,
         rules.data_figures.output,
+        rules.data_quoted.output,

@@ -252,6 +252,36 @@ rule exp1_calibrated_platform:
         "../scripts/exp1_calibrated_platform.py"
 
 
+rule exp1_quoted:
+    input:
+        table2=rules.exp1_aggregate.output.table2,
+        table2_planning=rules.exp1_aggregate.output.table2_planning,
+        baselines=rules.exp1_aggregate.output.baselines,
+        peer_models=rules.exp1_aggregate.output.peer_models,
+        fit_parameters=rules.exp1_aggregate.output.fit_parameters,
+        physics_variants=rules.exp1_sensitivity.output.variants,
+        cruise_shape=rules.exp1_aggregate.output.cruise_shape,
+        manufacturer_check=rules.exp1_manufacturer.output.table,
+        table2_paper_set=rules.exp1_paper_set.output.table2,
+        validation_by_flight=rules.exp1_aggregate.output.validation,
+        validation_planning=rules.exp1_aggregate.output.validation_planning,
+        envelope=rules.exp1_envelope.output.envelope,
+        code=EXP1_CODE,
+    output:
+        quoted=f"{EXP1}/quoted.csv",
+    params:
+        exp1={"fit": {"physics": config["exp1"]["fit"]["physics"]}},
+        targets=config["report"]["targets"],
+    log:
+        f"{LOGS}/exp1/exp1_quoted.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp1_quoted.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp1_quoted.py"
+
+
 rule exp1:
     input:
         rules.exp1_aggregate.output,
@@ -261,3 +291,4 @@ rule exp1:
         rules.exp1_figures.output,
         rules.exp1_calibrated_platform.output,
         rules.exp1_envelope.output,
+        rules.exp1_quoted.output,

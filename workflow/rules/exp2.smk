@@ -105,11 +105,13 @@ rule exp2_aggregate:
         beyond=EXP2_BEYOND_FILES,
         platforms=REALISTIC_FILES if "realistic" in EXP2_SETS else [],
         paper_values=PAPER_VALUES,
+        envelope=rules.exp1_envelope.output.envelope,
     output:
         points=f"{EXP2}/sim_points.csv",
         speed_curves=f"{EXP2}/speed_curves.csv",
         table4=f"{EXP2}/table4.csv",
         quasi_steady_check=f"{EXP2}/quasi_steady_check.csv",
+        vehicles=f"{EXP2}/vehicles.csv",
     params:
         cfg={k: v for k, v in config["exp2"].items() if k not in ("parameter_mc", "extended", "figures")},
         realistic=REALISTIC,
@@ -142,7 +144,27 @@ rule exp2_figures:
         "../scripts/exp2_figures.py"
 
 
+rule exp2_quoted:
+    input:
+        table4=rules.exp2_aggregate.output.table4,
+        vehicles=rules.exp2_aggregate.output.vehicles,
+        quotes="report/paper_quotes.yaml",
+    output:
+        quoted=f"{EXP2}/quoted.csv",
+    params:
+        cfg={k: config["exp2"][k] for k in ("mission", "speeds")},
+    log:
+        f"{LOGS}/exp2/exp2_quoted.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp2_quoted.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp2_quoted.py"
+
+
 rule exp2:
     input:
         rules.exp2_aggregate.output,
         rules.exp2_figures.output,
+        rules.exp2_quoted.output,

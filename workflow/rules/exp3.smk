@@ -39,11 +39,35 @@ rule exp3_batch:
         "../scripts/exp3_batch.py"
 
 
+rule exp3_beyond:
+    input:
+        platforms=lambda w: REALISTIC_FILES if w.parameter_set == "realistic" else [],
+    output:
+        csv=f"{EXP3_RES}/beyond_{{parameter_set}}.csv",
+    wildcard_constraints:
+        parameter_set="paper|realistic",
+    params:
+        cfg={**batch_config(EXP3_CFG), "speeds_beyond": EXP3_CFG["speeds_beyond"]},
+        exp2_cfg=batch_config(config["exp2"]),
+        realistic=REALISTIC,
+    log:
+        f"{LOGS}/exp3/exp3_beyond_{{parameter_set}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp3_beyond/{{parameter_set}}.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp3_beyond.py"
+
+
 rule exp3_aggregate:
     input:
         batches=expand(f"{EXP3_RES}/batches/{{batch}}.csv", batch=EXP3_BATCHES),
         exp2_batches=expand(f"{EXP2_RES}/batches/{{batch}}.csv", batch=EXP3_FROM_EXP2),
-        paper_values=PAPER_VALUES,
+        beyond=expand(f"{EXP3_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+        exp2_beyond=expand(f"{EXP2_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+        envelope=rules.exp1_envelope.output.envelope,
+        platforms=REALISTIC_FILES,
     output:
         points=f"{EXP3}/sim_points.csv",
         scenario_curves=f"{EXP3}/scenario_curves.csv",
@@ -53,6 +77,7 @@ rule exp3_aggregate:
     params:
         cfg={k: v for k, v in EXP3_CFG.items() if k != "figures"},
         exp2_cfg=batch_config(config["exp2"]),
+        realistic=REALISTIC,
     log:
         f"{LOGS}/exp3/exp3_aggregate.log",
     benchmark:
@@ -85,7 +110,25 @@ rule exp3_figures:
         "../scripts/exp3_figures.py"
 
 
+rule exp3_quoted:
+    input:
+        table3=rules.exp3_aggregate.output.table3,
+        densities=rules.exp3_aggregate.output.densities,
+        quotes="report/paper_quotes.yaml",
+    output:
+        quoted=f"{EXP3}/quoted.csv",
+    log:
+        f"{LOGS}/exp3/exp3_quoted.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp3_quoted.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp3_quoted.py"
+
+
 rule exp3:
     input:
         rules.exp3_aggregate.output,
         rules.exp3_figures.output,
+        rules.exp3_quoted.output,

@@ -6,6 +6,7 @@
 from pathlib import Path
 
 from sim.reporting.registry import report_inputs
+from sim.reporting.render import quoted_paths
 
 # Templates and the report code are inputs too, so that editing a section re-renders the report
 # (Snakemake's code trigger only sees the script file itself).
@@ -17,13 +18,41 @@ REPORT_SOURCES = sorted(
 )
 
 
+rule verdicts:
+    input:
+        quoted=[
+            f"{RESULTS}/exp1/quoted.csv",
+            f"{RESULTS}/exp2/quoted.csv",
+            f"{RESULTS}/exp3/quoted.csv",
+        ],
+        table4=f"{RESULTS}/exp2/table4.csv",
+        table3=f"{RESULTS}/exp3/table3.csv",
+        densities=f"{RESULTS}/exp3/densities.csv",
+        quotes="report/paper_quotes.yaml",
+        code="sim/experiments/verdicts.py",
+    output:
+        claims=f"{RESULTS}/discussion/claims.csv",
+        quoted=f"{RESULTS}/discussion/quoted.csv",
+    log:
+        f"{LOGS}/verdicts.log",
+    benchmark:
+        f"{LOGS}/benchmarks/verdicts.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/verdicts.py"
+
+
 rule report:
     input:
         **report_inputs(config),
+        quoted=list(quoted_paths(config).values()),
         sources=REPORT_SOURCES,
     output:
         html=f"{RESULTS}/report/report.html",
         pdf=f"{RESULTS}/report/report.pdf",
+        supplement_html=f"{RESULTS}/report/supplement.html",
+        supplement_pdf=f"{RESULTS}/report/supplement.pdf",
         content=f"{RESULTS}/report/content.sha256",
     params:
         # The resolved configuration is printed in the report, so any change re-renders it.

@@ -648,7 +648,7 @@ properties:
       speeds_beyond:
         type: object
         additionalProperties: false
-        required: [step_ms, fraction_of_max, max_ms]
+        required: [step_ms, fraction_of_max, max_ms, extend_step_ms, extend_fraction_of_max]
         properties:
           step_ms:
             type: number
@@ -658,12 +658,21 @@ properties:
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            description: Highest speed flown as a fraction of the maximum level airspeed.
+            description: Highest airspeed flown as a fraction of the maximum level airspeed.
+          extend_step_ms:
+            type: number
+            exclusiveMinimum: 0
+            description: Step of the further speeds flown while a curve's lowest energy is still its fastest point (m/s).
+          extend_fraction_of_max:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: Highest airspeed of those further speeds, as a fraction of the maximum level airspeed; an optimum still at the fastest flown speed there is reported "at the flown limit".
           max_ms:
             type: number
             exclusiveMinimum: 0
             description: Highest speed flown in any case (m/s).
-        description: Closed-loop speeds above the grid so that the optima are interior (rule exp2_beyond).
+        description: Closed-loop speeds above the grid so that the optima are bracketed by flown speeds (rules exp2_beyond and exp3_beyond).
       batch_size:
         type: integer
         minimum: 1
@@ -988,7 +997,13 @@ $defs:
             type: number
             minimum: 0
           description: Payloads (kg).
-    description: List of {platform, payloads_kg}.
+        parameter_sets:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [paper, realistic]}
+          description: The parameter sets this case flies (a subset of the section's; default all of them). The instrumented M100 flies the realistic set only (its calibration); the paper set is Choi's parameters of the paper's platforms.
+    description: List of {platform, payloads_kg[, parameter_sets]}.
   exp_speeds:
     oneOf:
     - type: object

@@ -9,9 +9,12 @@ import sys
 import pandas as pd
 import yaml
 
+from sim.analysis.envelope import Envelope
 from sim.experiments.exp23.aggregate import concat_batches
+from sim.experiments.exp23.evidence import exp2_evidence, spec_resolver
 from sim.experiments.exp23.exp2 import exp2_tables
-from sim.io import log_to_file
+from sim.experiments.exp23.vehicles import vehicle_table
+from sim.io import log_to_file, write_csv_atomic
 from sim.tables import read_table, write_table
 from sim.vehicle.spec import add_platform_dir
 
@@ -30,6 +33,11 @@ def main(smk) -> None:
     out = exp2_tables(
         sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond, form
     )
+    variant = smk.params.realistic["variant"]
+    envelope = Envelope.from_frame(pd.read_csv(smk.input.envelope))
+    spec_of = spec_resolver(variant)
+    out = exp2_evidence(out, envelope, spec_of)
+    write_csv_atomic(vehicle_table(smk.params.cfg, spec_of), smk.output.vehicles)
     write_table(sim, smk.output.points, "exp23_points")
     for name in ("speed_curves", "table4", "quasi_steady_check"):
         write_table(out[name], getattr(smk.output, name), f"exp2_{name}")

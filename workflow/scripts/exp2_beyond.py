@@ -1,10 +1,12 @@
 """Snakemake script of rule ``exp2_beyond``: closed-loop speeds above the grid, per parameter set
-(sim.experiments.exp23.run.beyond_points), so that every optimum reported is interior."""
+(sim.experiments.exp23.run.beyond_points + fly_beyond), so that every optimum reported is
+bracketed by flown speeds or said to be at the flown limit."""
 
 import logging
 import sys
 
-from sim.experiments.exp23.run import beyond_points, run_batch
+from sim.experiments.exp23.points import speed_grid
+from sim.experiments.exp23.run import beyond_points, fly_beyond
 from sim.io import log_to_file, write_csv_atomic
 
 
@@ -14,10 +16,10 @@ def main(smk) -> None:
     cfg = smk.params.cfg
     ps = str(smk.wildcards.parameter_set)
     pts = beyond_points(cfg, ps, smk.params.realistic)
-    df = run_batch(pts, cfg["mission"], float(cfg["capacity_factor"]), smk.params.realistic)
+    df = fly_beyond(pts, cfg, smk.params.realistic, max(speed_grid(cfg["speeds"])))
     write_csv_atomic(df, smk.output.csv)
-    logging.info("%s: %d points beyond the grid, up to %s m/s", ps, len(df),
-                 df["speed_ms"].max() if len(df) else "-")  # fmt: skip
+    logging.info("%s: %d points beyond the grid (%d planned), up to %s m/s", ps, len(df),
+                 len(pts), df["speed_ms"].max() if len(df) else "-")  # fmt: skip
 
 
 if __name__ == "__main__" and "snakemake" in globals():

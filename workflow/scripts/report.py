@@ -20,13 +20,18 @@ def main(smk) -> None:
     log = logging.getLogger("report")
     config = smk.params.config
     declared = report_inputs(config)
-    given = {k: v for k, v in smk.input.items() if k != "sources"}
+    given = {k: v for k, v in smk.input.items() if k not in ("sources", "quoted")}
     if declared != given:
         diff = sorted(set(declared) ^ set(given))
         raise RuntimeError(f"rule report inputs differ from the section registry: {diff}")
     try:
         out = render_report(
-            config, root=Path.cwd(), html_out=smk.output.html, pdf_out=smk.output.pdf
+            config,
+            root=Path.cwd(),
+            html_out=smk.output.html,
+            pdf_out=smk.output.pdf,
+            supplement_html_out=smk.output.supplement_html,
+            supplement_pdf_out=smk.output.supplement_pdf,
         )
     except Exception:
         log.exception("report rendering failed")

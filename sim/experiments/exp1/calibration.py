@@ -232,6 +232,25 @@ def _aggregate(states: pd.DataFrame, power: np.ndarray, tilt: np.ndarray) -> pd.
     )
 
 
+def _uncertainty(jac: np.ndarray, pinned: list[bool]) -> tuple[np.ndarray, np.ndarray]:
+    """(standard errors, correlation matrix) from the Jacobian of the scaled residuals,
+    ``(J^T J)^-1`` over the free parameters only: a parameter pinned at a bound of its range has
+    no valid standard error (the optimum is not a stationary point in it), so its SE and
+    correlations are NaN and the others are those conditional on it (``|r| <= 1`` always)."""
+    n = jac.shape[1]
+    free = np.flatnonzero(~np.asarray(pinned, dtype=bool))
+    se = np.full(n, np.nan)
+    corr = np.full((n, n), np.nan)
+    if free.size:
+        cov = np.linalg.pinv(jac[:, free].T @ jac[:, free])
+        s = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            c = np.clip(cov / np.outer(s, s), -1.0, 1.0)
+        se[free] = s
+        corr[np.ix_(free, free)] = c
+    return se, corr
+
+
 @dataclass(frozen=True)
 class FitResult:
     """A fitted calibration with its uncertainty and the fitted observations."""
@@ -328,12 +347,9 @@ def fit_calibration(
             k = (a["group"] == "cruise_steady").to_numpy()
             dt = (a["model_tilt"] - a["tilt"]).to_numpy()[k] / tilt_scale
             scatter["tilt"] = float(np.sqrt(np.mean(dt**2)))
-    cov = np.linalg.pinv(sol.jac.T @ sol.jac)
-    se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(se, se)
     at_bound = tuple(k for k, v, a, b in zip(names, sol.x, lo, hi, strict=True)
                      if min(v - a, b - v) < 1e-3 * (b - a))  # fmt: skip
+    se, corr = _uncertainty(sol.jac, [k in at_bound for k in names])
     cal = calib(sol.x)
     obs = model(sol.x)
     info = {

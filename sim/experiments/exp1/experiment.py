@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -335,13 +335,18 @@ def peer_comparison(
     paper: PaperParams,
     vehicle: Vehicle,
     floor: Mapping[str, Any],
+    flown_mass_kg: float | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """MAPE per payload (and over all) of our replay, Eqs. (3)-(9), the five peers, the floor.
 
     The peers are fitted on the same training folds (:func:`cross_validate` with this fold
-    table). Returns ``(table, peer_fitted_parameters)``; the table has one row per model with
-    columns ``model, kind, n, mape_all_pct, note, mape_<payload>g_pct``; a peer whose fit
-    fails (too few distinct conditions) gets NaN and the reason in ``note``.
+    table). Eqs. (3)-(9) are evaluated with the paper's M100 mass (``paper.mass_kg``, 2.4 kg)
+    and, when ``flown_mass_kg`` is given and differs, with the mass of the vehicle that flew
+    (the instrumented M100, 3.71 kg), every other input unchanged: like for like with our
+    model, which flies the flown vehicle (column ``paper_mass_kg``). Returns
+    ``(table, peer_fitted_parameters)``; the table has one row per model with columns
+    ``model, kind, paper_mass_kg, n, mape_all_pct, note, mape_<payload>g_pct``; a peer whose
+    fit fails (too few distinct conditions) gets NaN and the reason in ``note``.
     """
     frame = folds[["flight", "fold"]].merge(summary, on="flight").sort_values("flight")
     frame = frame.reset_index(drop=True)
@@ -354,15 +359,26 @@ def peer_comparison(
     val = validation.set_index("flight").loc[frame["flight"]]
     v = val["energy_sim_wh"].to_numpy(float)
     preds["this work (MuJoCo replay, calibrated)"] = ("simulator", v)
-    eq = paper_model_predictions(frame, paper)
     # Eqs. (3)-(9) give cruise energy only: as the paper uses them (against whole flights), with
     # the replay's simulated non-cruise energy added (take-off, hovers, landing, ground), and
-    # against the measured cruise energy alone
-    preds[PAPER_EQ] = ("paper", eq)
+    # against the measured cruise energy alone; at the paper's mass and at the flown one
     noncruise = v - val["sim_cruise_wh"].to_numpy(float)
-    preds[PAPER_EQ_FULL] = ("paper + simulated non-cruise", eq + noncruise)
-    preds[PAPER_EQ_CRUISE] = ("paper vs measured cruise", eq)
-    real_of = {PAPER_EQ_CRUISE: frame["cruise_energy_wh"].to_numpy(float)}
+    real_of: dict[str, np.ndarray] = {}
+    masses = [float(paper.mass_kg)]
+    if flown_mass_kg is not None and not math.isclose(flown_mass_kg, paper.mass_kg):
+        masses.append(float(flown_mass_kg))
+    paper_mass: dict[str, float] = {}
+    for i, mass in enumerate(masses):
+        eq = paper_model_predictions(frame, replace(paper, mass_kg=mass))
+        tag = "" if i == 0 else f" at the flown {mass:g} kg"
+        for name, kind, pred in (
+            (PAPER_EQ, "paper", eq),
+            (PAPER_EQ_FULL, "paper + simulated non-cruise", eq + noncruise),
+            (PAPER_EQ_CRUISE, "paper vs measured cruise", eq),
+        ):
+            preds[name + tag] = (kind, pred)
+            paper_mass[name + tag] = mass
+        real_of[PAPER_EQ_CRUISE + tag] = frame["cruise_energy_wh"].to_numpy(float)
     params = []
     notes: dict[str, str] = {}
     for name, model in make_peer_models(vehicle).items():
@@ -378,7 +394,10 @@ def peer_comparison(
     for name, (kind, p) in preds.items():
         real = real_of.get(name, frame["energy_wh"].to_numpy(float))
         ok = np.isfinite(p) & np.isfinite(real) & (real != 0.0)
-        row: dict[str, Any] = {"model": name, "kind": kind, "n": int(ok.sum())}
+        row: dict[str, Any] = {
+            "model": name, "kind": kind, "paper_mass_kg": paper_mass.get(name, math.nan),
+            "n": int(ok.sum()),
+        }  # fmt: skip
         row["mape_all_pct"] = stats.mape(real[ok], p[ok]) if ok.any() else math.nan
         row["note"] = notes.get(name, "")
         for pl in payloads:
@@ -386,7 +405,8 @@ def peer_comparison(
             row[f"mape_{pl}g_pct"] = stats.mape(real[m], p[m]) if m.any() else math.nan
         rows.append(row)
     fl = floor["primary"]
-    row = {"model": "empirical floor (group mean, leave-one-out)", "kind": "floor"}
+    row = {"model": "empirical floor (group mean, leave-one-out)", "kind": "floor",
+           "paper_mass_kg": math.nan}  # fmt: skip
     row["note"] = "all eligible route flights (results/data/empirical_floor.json)"
     row.update(n=int(fl["n_used"]), mape_all_pct=float(fl["mape_pct"]))
     for pl in payloads:

@@ -85,13 +85,18 @@ def variant_fits(
     variants: Sequence[str],
     ground: tuple[float, float],
 ) -> pd.DataFrame:
-    """One row per physics variant fitted on all flights: parameters, standard errors, figure
-    of merit, scatter and the state-replay MAPE in sample."""
+    """One row per physics variant fitted on all flights: parameters, standard errors, their
+    correlations (``corr_<a>__<b>``; NaN for a parameter at a bound), figure of merit, scatter
+    and the state-replay MAPE in sample."""
     rows = []
     for v in variants:
         fit = fit_calibration(spec, states, fit_cfg, v, ground)
         row: dict[str, Any] = {"variant": v, **fit.calibration.as_dict()}
         row.update({f"se_{k}": x for k, x in fit.se.items()})
+        names = list(fit.correlation.index)
+        for i, a in enumerate(names):
+            for b in names[i + 1 :]:
+                row[f"corr_{a}__{b}"] = float(fit.correlation.loc[a, b])
         row.update({f"fit_{k}": x for k, x in fit.info.items()})
         row["fit_at_bound"] = ";".join(fit.at_bound)
         e = _airborne_energy(spec, fit.calibration, states)

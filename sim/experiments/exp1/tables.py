@@ -39,6 +39,7 @@ from sim.experiments.exp1.experiment import (
 from sim.experiments.exp1.shape import cruise_shape
 from sim.models.paper import paper_params
 from sim.models.peers import Vehicle
+from sim.vehicle.spec import load_platform
 
 __all__ = ["CONDITION", "aggregate", "baselines_table", "mode_table2"]
 
@@ -197,7 +198,8 @@ def aggregate(
         for m in modes
     }
     paper = paper_params(cfg["platform"])  # the paper: block of the platform file
-    peers, peer_params = peer_comparison(summary, folds, v, paper, vehicle, floor)
+    flown = load_platform(cfg["platform"]).mass_kg  # the instrumented vehicle that flew
+    peers, peer_params = peer_comparison(summary, folds, v, paper, vehicle, floor, flown)
     return {
         "validation": v,
         "validation_planning": pd.concat(plans, ignore_index=True) if plans else v.iloc[:0],

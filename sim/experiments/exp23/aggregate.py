@@ -36,6 +36,7 @@ __all__ = [
     "band",
     "concat_batches",
     "curve_optimum",
+    "exp3_shared_beyond_keys",
     "nominal_curve",
     "paper_energy_wind_wh",
     "paper_feasibility",
@@ -77,19 +78,49 @@ def shared_rows(
     return got
 
 
+def exp3_shared_beyond_keys(
+    cfg3: Mapping[str, Any], cfg2: Mapping[str, Any], exp2_beyond_csv: str
+) -> list[str]:
+    """Keys of the rows of an ``exp2_beyond`` file that are Experiment 3's calm curves above
+    the grid (its cases in its baseline air, when the two fly the same mission)."""
+    from sim.experiments.exp23.points import (
+        baseline_scenario,
+        cases_for_set,
+        shares_missions,
+        unnamed,
+    )
+
+    if not shares_missions(cfg3, cfg2):
+        return []
+    df = pd.read_csv(exp2_beyond_csv)
+    if df.empty:
+        return []
+    base = unnamed(baseline_scenario(cfg3)).physics_key()
+    keep = []
+    for r in df.itertuples():
+        case = (str(r.platform), float(r.payload_kg))
+        if case in cases_for_set(cfg3, str(r.parameter_set)) and f"|{base}|" in str(r.key):
+            keep.append(str(r.key))
+    return keep
+
+
 def curve_optimum(speeds: Sequence[float], energies: Sequence[float]) -> dict[str, Any]:
-    """Spline optimum of one curve as a dict (NaNs when fewer than 4 finite points)."""
+    """Spline optimum of one curve as a dict (:func:`sim.analysis.stats.spline_optimum`: never
+    across a failed point; ``interior`` only when bracketed by flown speeds, else ``limit`` and
+    ``note`` say where it sits). NaNs when there are too few valid points."""
     try:
         opt = spline_optimum(np.asarray(speeds, float), np.asarray(energies, float))
     except ValueError as exc:
-        return {"v_opt_ms": _NAN, "e_min_wh": _NAN, "interior": False, "note": str(exc)}
-    note = "no interior minimum in the sampled range" if not opt.interior else ""
+        return {"v_opt_ms": _NAN, "e_min_wh": _NAN, "interior": False, "limit": "none",
+                "note": str(exc)}  # fmt: skip
+    note = f"not bracketed by flown speeds: {opt.limit}" if not opt.interior else ""
     if opt.gap_inside:
-        note = (note + "; " if note else "") + "spline bridges a failed point"
+        note = (note + "; " if note else "") + "curve split at a failed point (no spline across it)"
     return {
         "v_opt_ms": opt.v_opt,
         "e_min_wh": opt.e_min,
         "interior": bool(opt.interior),
+        "limit": opt.limit,
         "note": note,
     }
 

@@ -25,7 +25,13 @@ from sim.experiments.exp23.aggregate import (
     nominal_curve,
     paper_verdict,
 )
-from sim.experiments.exp23.points import cases, parameter_sets, speed_grid
+from sim.experiments.exp23.points import (
+    case_sets,
+    cases,
+    cases_for_set,
+    parameter_sets,
+    speed_grid,
+)
 from sim.models.paper import PAPER_RHO, paper_breakdown
 from sim.physics.atmosphere import Environment
 
@@ -64,7 +70,7 @@ def parameter_mc_curves(
     n_mc, seed = int(pmc["draws"]), int(pmc["seed"])
     speeds = speed_grid(cfg["speeds"])
     rows = []
-    for platform, m in cases(cfg):
+    for platform, m in cases_for_set(cfg, parameter_set):
         nom = nominal_curve(sim, platform, m, speeds)
         sim_c = mc.sim_param_curves(
             nom.to_dict("records"), pmc["relative_sigma"]["sim"], n_mc, seed, env, height
@@ -149,7 +155,7 @@ def model_form_table(
     speeds = speed_grid(cfg["speeds"])
     real = sim[sim["parameter_set"] == "realistic"] if "parameter_set" in sim else sim
     rows = []
-    for platform, m in cases(cfg):
+    for platform, m in cases_for_set(cfg, "realistic"):
         nom = nominal_curve(real, platform, m, speeds)
         for v in variants:
             recs = [r | {"platform": set_platform(platform, "realistic", v)}
@@ -301,7 +307,10 @@ def per_set(
         names = {p: set_platform(p, ps, variant) for p, _ in cases(cfg)}
         back = {v: k for k, v in names.items()}
         sub = sim[sim["parameter_set"] == ps] if "parameter_set" in sim else sim
-        c = {**cfg, "cases": [{**k, "platform": names[k["platform"]]} for k in cfg["cases"]]}
+        flying = [k for k in cfg["cases"] if ps in case_sets(k, cfg)]
+        if not flying:
+            continue
+        c = {**cfg, "cases": [{**k, "platform": names[k["platform"]]} for k in flying]}
         kw = {}
         for key, frame in (extra or {}).items():
             if frame is not None and "parameter_set" in frame:
@@ -497,11 +506,11 @@ def _t4_row(
         else:
             for k in ("v_opt", "e_min"):
                 row[f"{k}_{tag}_lo"] = row[f"{k}_{tag}_hi"] = _NAN
-    pv = paper_values["table4"][platform.split("_realistic_")[0]]
+    pv = paper_values["table4"].get(platform.split("_realistic_")[0])
     row.update(
-        paper_v_opt_ms=pv["v_opt_ms"],
-        paper_e_min_lo_wh=pv["e_min_wh"][0],
-        paper_e_min_hi_wh=pv["e_min_wh"][1],
-        paper_ref=paper_values["table4_ref"],
+        paper_v_opt_ms=pv["v_opt_ms"] if pv else _NAN,
+        paper_e_min_lo_wh=pv["e_min_wh"][0] if pv else _NAN,
+        paper_e_min_hi_wh=pv["e_min_wh"][1] if pv else _NAN,
+        paper_ref=paper_values["table4_ref"] if pv else "not in the paper",
     )
     return row

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from sim.analysis.stats import penalty_pct
+from sim.analysis.stats import penalty_pct, spline_value
 from sim.experiments.exp23.aggregate import (
     curve_optimum,
     paper_energy_wind_wh,
@@ -19,6 +20,7 @@ from sim.experiments.exp23.points import (
     Scenario,
     baseline_scenario,
     cases,
+    cases_for_set,
     named_scenarios,
     parameter_sets,
     scan_scenarios,
@@ -60,13 +62,26 @@ def exp3_tables(
         )
         d["paper_change_pct"] = paper_values["densities"].get(d["scenario"], _NAN)
     curves, wind = [], []
+    extra = _beyond_index(sim, max(speeds))
+    paper_extra = _paper_extension(cfg, max(speeds))
+
+    def grid_for(platform: str, m: float, s: Scenario, base_grid: list[float], model: str, ps: str):
+        if model == "paper":
+            return sorted(set(base_grid) | set(paper_extra))
+        return base_grid + extra.get((platform, ps, m, unnamed(s).physics_key()), [])
+
     series = [("sim", ps) for ps in parameter_sets(cfg)] + [("paper", "paper")]
     for platform, m in cases(cfg):
         for model, ps in series:
+            if model == "sim" and (platform, m) not in cases_for_set(cfg, ps):
+                continue
             cv = {
-                s.name: _scenario_curve(by_key, platform, m, s, speeds, model, dist, ps)
+                s.name: _scenario_curve(
+                    by_key, platform, m, s, grid_for(platform, m, s, speeds, model, ps), model,
+                    dist, ps,
+                )
                 for s in named
-            }
+            }  # fmt: skip
             for s in named:
                 c = cv[s.name]
                 for r in c.to_dict("records"):
@@ -85,7 +100,8 @@ def exp3_tables(
                         }
                     )
             for s in scan:
-                c = _scenario_curve(by_key, platform, m, s, scan_speeds, model, dist, ps)
+                g = grid_for(platform, m, s, scan_speeds, model, ps)
+                c = _scenario_curve(by_key, platform, m, s, g, model, dist, ps)
                 o = curve_optimum(c["speed_ms"], c["energy_wh"])
                 wind.append(
                     {
@@ -109,6 +125,31 @@ def exp3_tables(
         "wind_optimal_speed": pd.DataFrame(wind),
         "densities": pd.DataFrame(dens),
     }
+
+
+def _beyond_index(sim: pd.DataFrame, top: float) -> dict[tuple, list[float]]:
+    """Speeds flown above the grid per curve: ``(platform, set, payload, physics key)`` ->
+    sorted speeds (nominal runs only)."""
+    out: dict[tuple, list[float]] = {}
+    above = sim[(sim["speed_ms"] > top + 1e-9) & (sim["draw"] == 0)]
+    for r in above.itertuples():
+        scn = Scenario("", float(r.temperature_c), float(r.relative_humidity_pct),
+                       float(r.wind_along_ms), float(r.wind_cross_ms),
+                       float(r.turbulence_sigma_ms))  # fmt: skip
+        key = (str(r.platform), str(r.parameter_set), float(r.payload_kg), scn.physics_key())
+        out.setdefault(key, []).append(float(r.speed_ms))
+    return {k: sorted(v) for k, v in out.items()}
+
+
+def _paper_extension(cfg: Mapping[str, Any], top: float) -> list[float]:
+    """Speeds above the grid at which the paper's equations are evaluated too (they cost
+    nothing): every 1 m/s up to ``speeds_beyond.max_ms``, so their optima are bracketed."""
+    b = cfg.get("speeds_beyond")
+    if not b:
+        return []
+    cap = float(b["max_ms"])
+    n = math.floor(cap - top + 1e-9)
+    return [round(top + i, 9) for i in range(1, n + 1)]
 
 
 def _scenario_curve(
@@ -154,13 +195,30 @@ def _scenario_curve(
     return df
 
 
-def _spline_at(speeds: np.ndarray, energies: np.ndarray, v: float) -> float:
-    from scipy.interpolate import CubicSpline
+def _feasible_at(c: pd.DataFrame, v: float) -> bool:
+    """Whether the flown points around ground speed ``v`` (the nearest below and above) all
+    completed with the real pack."""
+    if not np.isfinite(v) or c.empty:
+        return False
+    sp = c["speed_ms"].to_numpy(float)
+    near = c[
+        (sp == sp[sp <= v + 1e-9].max(initial=-np.inf))
+        | (sp == sp[sp >= v - 1e-9].min(initial=np.inf))
+    ]
+    return bool(len(near)) and bool(near["feasible"].astype(bool).all())
 
-    ok = np.isfinite(energies)
-    if ok.sum() < 4 or not np.isfinite(v):
-        return _NAN
-    return float(CubicSpline(speeds[ok], energies[ok])(v))
+
+def _penalty_status(base_opt: Mapping[str, Any], e_at_base: float, feasible: bool) -> str:
+    """Whether a penalty at the calm optimum's ground speed is a number to quote: ``ok``, or
+    why not (the calm optimum not bracketed by flown speeds, no valid run at that speed, or the
+    real pack cannot fly it: then the energies are not comparable)."""
+    if not base_opt["interior"]:
+        return f"calm-air optimum not bracketed ({base_opt['limit'] or 'no optimum'})"
+    if not np.isfinite(e_at_base):
+        return "not comparable: no valid run around the calm-air optimum speed"
+    if not feasible:
+        return "not comparable: the real pack cannot complete the mission"
+    return "ok"
 
 
 def _table3(
@@ -171,15 +229,21 @@ def _table3(
     for (platform, m, model, ps), g in ev.groupby(keys, sort=False):
         b = g[g["scenario"] == base.name].sort_values("speed_ms")
         ob = curve_optimum(b["speed_ms"], b["energy_wh"])
-        v_paper = float(paper_values["table4"][platform]["v_opt_ms"])
-        e_base_at_paper = _spline_at(b["speed_ms"].to_numpy(), b["energy_wh"].to_numpy(), v_paper)
+        v_paper = float(paper_values["table4"].get(platform, {}).get("v_opt_ms", _NAN))
+        e_base_at_paper = spline_value(b["speed_ms"], b["energy_wh"], v_paper)
         for s in named:
             c = g[g["scenario"] == s.name].sort_values("speed_ms")
             sp, en = c["speed_ms"].to_numpy(), c["energy_wh"].to_numpy()
             o = curve_optimum(sp, en)
-            e_at_base = _spline_at(sp, en, ob["v_opt_ms"])
-            e_at_paper = _spline_at(sp, en, v_paper)
-            near = int(np.argmin(np.abs(sp - o["v_opt_ms"]))) if np.isfinite(o["v_opt_ms"]) else 0
+            e_at_base = spline_value(sp, en, ob["v_opt_ms"])
+            e_at_paper = spline_value(sp, en, v_paper)
+            feas_base = _feasible_at(c, ob["v_opt_ms"])
+            status = _penalty_status(ob, e_at_base, feas_base)
+            # re-optimising can only keep or lower the energy of the fixed speed: the saving is
+            # read on one flown run and is never negative (a negative value is a defect)
+            saving = _NAN
+            if np.isfinite(e_at_base) and np.isfinite(o["e_min_wh"]):
+                saving = 100.0 * (e_at_base - min(o["e_min_wh"], e_at_base)) / e_at_base
             pv = paper_values["table3"].get(s.name, {}).get(platform, {})
             e_p, c_p = pv.get("energy_wh", [None, None]), pv.get("change_pct", [None, None])
             rows.append(
@@ -189,19 +253,25 @@ def _table3(
                     "scenario": s.name,
                     "model": model,
                     "parameter_set": ps,
+                    "wind_along_ms": s.wind_along_ms,
+                    "wind_cross_ms": s.wind_cross_ms,
                     "rho_kgm3": float(c["rho_kgm3"].iloc[0]),
                     "v_base_opt_ms": ob["v_opt_ms"],
+                    "base_interior": bool(ob["interior"]),
                     "energy_wh": e_at_base,
-                    "change_pct": penalty_pct(e_at_base, ob["e_min_wh"]),
+                    "change_pct": _pct(e_at_base, ob["e_min_wh"]),
+                    "change_status": status,
+                    "feasible_at_base_speed": feas_base,
                     "v_opt_ms": o["v_opt_ms"],
                     "e_min_wh": o["e_min_wh"],
-                    "change_own_opt_pct": penalty_pct(o["e_min_wh"], ob["e_min_wh"]),
-                    "adapt_saving_pct": 100.0 * (e_at_base - o["e_min_wh"]) / e_at_base,
+                    "change_own_opt_pct": _pct(o["e_min_wh"], ob["e_min_wh"]),
+                    "adapt_saving_pct": saving,
                     "v_paper_ms": v_paper,
                     "energy_at_paper_speed_wh": e_at_paper,
-                    "change_at_paper_speed_pct": penalty_pct(e_at_paper, e_base_at_paper),
+                    "change_at_paper_speed_pct": _pct(e_at_paper, e_base_at_paper),
                     "interior": o["interior"],
-                    "feasible_at_opt": bool(c["feasible"].iloc[near]),
+                    "limit": o["limit"],
+                    "feasible_at_opt": _feasible_at(c, o["v_opt_ms"]),
                     "note": o["note"],
                     "paper_energy_lo_wh": _num(e_p[0]),
                     "paper_energy_hi_wh": _num(e_p[1]),
@@ -211,6 +281,13 @@ def _table3(
                 }
             )
     return pd.DataFrame(rows)
+
+
+def _pct(e: float, e_base: float) -> float:
+    """:func:`sim.analysis.stats.penalty_pct`, NaN when either energy is missing."""
+    if not (np.isfinite(e) and np.isfinite(e_base) and e_base > 0):
+        return _NAN
+    return float(penalty_pct(e, e_base))
 
 
 def _num(x: Any) -> float:

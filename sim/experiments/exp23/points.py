@@ -26,8 +26,11 @@ __all__ = [
     "Scenario",
     "baseline_scenario",
     "batch_ids",
+    "case_sets",
     "cases",
+    "cases_for_set",
     "exp2_points",
+    "exp3_beyond_plan",
     "exp3_points",
     "exp3_section",
     "exp3_shared_batches",
@@ -209,6 +212,32 @@ def cases(cfg: Mapping[str, Any]) -> list[tuple[str, float]]:
     return out
 
 
+def case_sets(case: Mapping[str, Any], cfg: Mapping[str, Any]) -> list[str]:
+    """The parameter sets one case flies: its own ``parameter_sets`` (a subset of the
+    section's) or the section's (:func:`parameter_sets`)."""
+    sets = parameter_sets(cfg)
+    own = case.get("parameter_sets")
+    if own is None:
+        return sets
+    bad = [s for s in own if s not in sets]
+    if bad or not own:
+        raise ValueError(
+            f"case {case.get('platform')!r}: parameter_sets {list(own)} must be a non-empty "
+            f"subset of the section's {sets}"
+        )
+    return [s for s in sets if s in own]
+
+
+def cases_for_set(cfg: Mapping[str, Any], parameter_set: str) -> list[tuple[str, float]]:
+    """:func:`cases` of the cases that fly ``parameter_set`` (:func:`case_sets`)."""
+    return [
+        (str(case["platform"]), float(m))
+        for case in cfg["cases"]
+        if parameter_set in case_sets(case, cfg)
+        for m in case["payloads_kg"]
+    ]
+
+
 def exp2_points(cfg: Mapping[str, Any]) -> list[Point]:
     """All closed-loop points of Experiment 2 (``config['exp2']``): the nominal curves and the
     turbulence Monte Carlo draws (draw >= 1, on ``turbulence.speeds``)."""
@@ -224,7 +253,7 @@ def exp2_points(cfg: Mapping[str, Any]) -> list[Point]:
     turb_speeds = speed_grid(turb["speeds"]) if int(turb["draws"]) > 0 else []
     pts = set()
     for ps in parameter_sets(cfg):
-        for platform, m in cases(cfg):
+        for platform, m in cases_for_set(cfg, ps):
             for v in speeds:
                 pts.add(Point(platform, m, v, base, 0, ps))
             for d in range(1, int(turb["draws"]) + 1):
@@ -267,7 +296,7 @@ def exp3_points(cfg: Mapping[str, Any]) -> list[Point]:
     scan = scan_scenarios(cfg)
     by_key: dict[str, Point] = {}
     for ps in parameter_sets(cfg):
-        for platform, m in cases(cfg):
+        for platform, m in cases_for_set(cfg, ps):
             for scn, grid in [(s, speeds) for s in named] + [(s, scan_speeds) for s in scan]:
                 for v in grid:
                     p = Point(platform, m, v, unnamed(scn), 0, ps)
@@ -368,7 +397,12 @@ AGGREGATE_ONLY_KEYS: frozenset[str] = frozenset(
     {"parameter_mc", "extended", "figures", "transfer", "model_form", "speeds_beyond"}
 )
 #: Keys of Experiment 3 that are Experiment 2's (one home: config ``exp2``).
-SHARED_WITH_EXP2: tuple[str, ...] = ("mission", "capacity_factor", "parameter_sets")
+SHARED_WITH_EXP2: tuple[str, ...] = (
+    "mission",
+    "capacity_factor",
+    "parameter_sets",
+    "speeds_beyond",
+)
 
 
 def batch_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
@@ -381,3 +415,22 @@ def exp3_section(config: Mapping[str, Any]) -> dict[str, Any]:
     (:data:`SHARED_WITH_EXP2`: the mission and the pack scaling, so the calm baselines are
     Experiment 2's missions)."""
     return {**config["exp3"], **{k: config["exp2"][k] for k in SHARED_WITH_EXP2}}
+
+
+def exp3_beyond_plan(
+    cfg3: Mapping[str, Any], cfg2: Mapping[str, Any] | None, parameter_set: str
+) -> list[tuple[list[tuple[str, float]], list[Scenario]]]:
+    """What rule ``exp3_beyond`` flies above the grid for one parameter set, as
+    ``[(cases, scenarios)]``: every case in every named scenario but the calm baseline, and the
+    baseline too for the cases whose calm curve above the grid is not Experiment 2's (another
+    mission, or a case Experiment 2 does not fly in this set)."""
+    named = [unnamed(s) for s in named_scenarios(cfg3)]
+    base = unnamed(baseline_scenario(cfg3))
+    winds = [s for s in named if s != base]
+    mine = cases_for_set(cfg3, parameter_set)
+    theirs = set(cases_for_set(cfg2, parameter_set)) if shares_missions(cfg3, cfg2) else set()
+    own_base = [c for c in mine if c not in theirs]
+    plan = [(mine, winds)]
+    if own_base:
+        plan.append((own_base, [base]))
+    return plan

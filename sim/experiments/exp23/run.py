@@ -56,7 +56,9 @@ from sim.vehicle.spec import PlatformSpec, load_platform
 __all__ = [
     "ROW_COLUMNS",
     "PackReplay",
+    "beyond_points",
     "environment_for",
+    "fly_beyond",
     "real_pack_replay",
     "run_batch",
     "run_point",
@@ -351,35 +353,112 @@ def run_batch_job(
     return df
 
 
-def beyond_points(
-    cfg: Mapping[str, Any], parameter_set: str, realistic: Mapping[str, Any] | None
-) -> list[Point]:
-    """Closed-loop points above the speed grid, up to each case's limit (Experiment 2).
-
-    For every case: speeds from the grid's top + ``speeds_beyond.step_ms`` up to
-    ``fraction_of_max`` of the platform's maximum level airspeed (tilt/thrust limit of the trim,
-    :func:`sim.physics.quasi_steady.max_level_airspeed`, at the mission height) and at most
-    ``max_ms``; nominal scenario (calm, no turbulence).
-    """
-    from sim.experiments.exp23.points import cases, scenario_from_config, speed_grid
+def _v_max(spec: PlatformSpec, m: float, scenario, height_m: float, cap: float) -> float | None:
+    """Maximum level airspeed of ``spec`` with ``m`` kg in the scenario's air (None: cannot
+    hover with that payload)."""
     from sim.physics.quasi_steady import max_level_airspeed
+
+    env = Environment(
+        temperature_c=scenario.temperature_c, relative_humidity_pct=scenario.relative_humidity_pct
+    )
+    try:
+        return max_level_airspeed(spec, m, env, height_m, cap)[0]
+    except ValueError:
+        return None
+
+
+def _airspeed(v: float, scenario) -> float:
+    return math.hypot(v - scenario.wind_along_ms, scenario.wind_cross_ms)
+
+
+def beyond_points(
+    cfg: Mapping[str, Any],
+    parameter_set: str,
+    realistic: Mapping[str, Any] | None,
+    scenarios: Sequence[Any] | None = None,
+    case_list: Sequence[tuple[str, float]] | None = None,
+) -> list[Point]:
+    """Closed-loop points above the speed grid, up to each case's limit.
+
+    For every case (``case_list``, default the config's cases flying ``parameter_set``) and
+    scenario (default: the calm baseline of ``cfg['environment']``): ground speeds from the
+    grid's top + ``speeds_beyond.step_ms`` while the *airspeed* in the scenario's wind stays
+    within ``fraction_of_max`` of the platform's maximum level airspeed (tilt/thrust limit of
+    the trim, :func:`sim.physics.quasi_steady.max_level_airspeed`, at the mission height and
+    the scenario's air) and the ground speed at most ``max_ms``. :func:`fly_beyond` then
+    extends a curve whose lowest energy is still its fastest flown point.
+    """
+    from sim.experiments.exp23.points import cases_for_set, scenario_from_config, speed_grid
 
     b = cfg["speeds_beyond"]
     step, frac, cap = float(b["step_ms"]), float(b["fraction_of_max"]), float(b["max_ms"])
     top = max(speed_grid(cfg["speeds"]))
-    base = scenario_from_config("baseline", cfg["environment"])
-    env = Environment(
-        temperature_c=base.temperature_c, relative_humidity_pct=base.relative_humidity_pct
-    )
+    height = float(cfg["mission"]["altitude_m"])
+    if scenarios is None:
+        scenarios = [scenario_from_config("baseline", cfg["environment"])]
     out = []
-    for platform, m in cases(cfg):
-        spec = spec_for(Point(platform, m, top, base, 0, parameter_set), realistic)
-        try:
-            v_max, _ = max_level_airspeed(spec, m, env, float(cfg["mission"]["altitude_m"]), cap)
-        except ValueError:  # cannot hover with this payload: no point flies beyond the grid
-            continue
-        v = top + step
-        while v <= min(frac * v_max, cap) + 1e-9:
-            out.append(Point(platform, m, round(v, 9), base, 0, parameter_set))
-            v += step
+    for platform, m in case_list if case_list is not None else cases_for_set(cfg, parameter_set):
+        for scn in scenarios:
+            spec = spec_for(Point(platform, m, top, scn, 0, parameter_set), realistic)
+            v_max = _v_max(spec, m, scn, height, 2.0 * cap)
+            if v_max is None:  # cannot hover with this payload: nothing flies beyond the grid
+                continue
+            v = top + step
+            while v <= cap + 1e-9 and _airspeed(v, scn) <= frac * v_max + 1e-9:
+                out.append(Point(platform, m, round(v, 9), scn, 0, parameter_set))
+                v += step
     return out
+
+
+def fly_beyond(
+    points: Sequence[Point],
+    cfg: Mapping[str, Any],
+    realistic: Mapping[str, Any] | None,
+    grid_top_ms: float,
+) -> pd.DataFrame:
+    """Fly ``points`` (:func:`beyond_points`), then extend every curve (platform, payload,
+    scenario, set) whose lowest finite energy is still at its fastest flown speed (the optimum
+    not yet bracketed) by ``speeds_beyond.extend_step_ms`` while the airspeed stays within
+    ``extend_fraction_of_max`` of the maximum level airspeed, until it is bracketed, a run
+    fails, or the limit is reached. Rows in key order."""
+    b = cfg["speeds_beyond"]
+    ext_step = float(b.get("extend_step_ms", b["step_ms"]))
+    ext_frac = float(b.get("extend_fraction_of_max", b["fraction_of_max"]))
+    cap = float(b["max_ms"])
+    height = float(cfg["mission"]["altitude_m"])
+    mission, factor = cfg["mission"], float(cfg["capacity_factor"])
+    frames = [run_batch(points, mission, factor, realistic)] if points else []
+    by_curve: dict[tuple, list[Point]] = {}
+    for p in points:
+        by_curve.setdefault((p.platform, p.payload_kg, p.scenario, p.parameter_set), []).append(p)
+    vmax: dict[tuple, float | None] = {}
+    while frames:
+        done = pd.concat(frames, ignore_index=True)
+        new = []
+        for (platform, m, scn, ps), pts in by_curve.items():
+            keys = {p.key for p in pts}
+            rows = done[done["key"].isin(keys)].sort_values("speed_ms")
+            fin = rows[np.isfinite(rows["energy_wh"].to_numpy(float))]
+            if fin.empty or len(fin) < len(rows):  # a failed run ends the curve
+                continue
+            if fin["energy_wh"].to_numpy(float).argmin() != len(fin) - 1:
+                continue  # bracketed within the beyond-grid speeds (or by the grid)
+            top = float(rows["speed_ms"].max())
+            if top <= grid_top_ms:
+                continue
+            key = (platform, m, scn, ps)
+            if key not in vmax:
+                spec = spec_for(Point(platform, m, top, scn, 0, ps), realistic)
+                vmax[key] = _v_max(spec, m, scn, height, 2.0 * cap)
+            v = round(top + ext_step, 9)
+            if vmax[key] is None or v > cap + 1e-9 or _airspeed(v, scn) > ext_frac * vmax[key]:
+                continue
+            p = Point(platform, m, v, scn, 0, ps)
+            new.append(p)
+            pts.append(p)
+        if not new:
+            break
+        frames.append(run_batch(new, mission, factor, realistic))
+    if not frames:
+        return pd.DataFrame(columns=ROW_COLUMNS)
+    return pd.concat(frames, ignore_index=True).sort_values("key").reset_index(drop=True)

@@ -48,6 +48,7 @@ __all__ = [
     "realistic_document",
     "realistic_paths",
     "realistic_values",
+    "same_airframe",
     "transfer_source",
 ]
 
@@ -121,6 +122,19 @@ def hover_reynolds(spec: PlatformSpec, payload_kg: float = 0.0) -> float:
     return _RHO * 0.75 * tip * chord / _MU_AIR
 
 
+def same_airframe(target: PlatformSpec, reference: PlatformSpec) -> bool:
+    """Whether ``target`` has the calibrated vehicle's rotors, rotor count, arms and frontal area
+    (the stock M100 with another pack, or the instrumented vehicle itself): its calibration
+    applies as fitted, without transfer."""
+    return (
+        target.rotor == reference.rotor
+        and target.n_rotors == reference.n_rotors
+        and target.arm_length_m == reference.arm_length_m
+        and target.rotor_radius_m == reference.rotor_radius_m
+        and target.frontal_area_m2 == reference.frontal_area_m2
+    )
+
+
 def realistic_values(
     target: PlatformSpec,
     reference: PlatformSpec,
@@ -136,15 +150,21 @@ def realistic_values(
     calibration; the Reynolds numbers are taken at the reference's mean payload and at the
     target's ``target_payload_kg``.
     """
-    re_ref = hover_reynolds(reference, reference_payload_kg)
-    re_t = hover_reynolds(target, target_payload_kg)
     field = PHYSICS_VARIANTS[cal.physics]
-    cda, _ = drag_area_m2(target, reference, cal, anchor)
+    if same_airframe(target, reference):
+        # the calibrated airframe itself: the fitted values as they are (no Reynolds scaling,
+        # the fitted drag area), as Experiment 1 applies them (calibration.apply_calibration)
+        re_ratio, cda = 1.0, cal.drag_area_m2
+    else:
+        re_ratio = hover_reynolds(target, target_payload_kg) / hover_reynolds(
+            reference, reference_payload_kg
+        )
+        cda, _ = drag_area_m2(target, reference, cal, anchor)
     out = {
         "rotor.induced_power_factor": reference.rotor.induced_power_factor * cal.rotor_factor,
         "rotor.blade_cd0": reference.rotor.blade_cd0
         * cal.rotor_factor
-        * (re_t / re_ref) ** (-reynolds_exponent),
+        * re_ratio ** (-reynolds_exponent),
         "rotor.rotor_drag_coefficient": cal.rotor_drag_coefficient,
         "rotor.wake_interference": cal.interference if field == "wake_interference" else 0.0,
         "rotor.induced_mu_slope": cal.interference if field == "induced_mu_slope" else 0.0,
@@ -169,6 +189,7 @@ def realistic_document(
     )
     _, drag_why = drag_area_m2(target, reference, cal, anchor)
     re_t, re_ref = hover_reynolds(target, payload_kg), hover_reynolds(reference, 0.25)
+    own_airframe = same_airframe(target, reference)
     why = {
         "rotor.induced_power_factor": "the M100's effective kappa (1.15 x rotor factor)",
         "rotor.blade_cd0": (
@@ -181,6 +202,12 @@ def realistic_document(
             f"airframe C_d A {drag_why}, on this file's frontal area {target.frontal_area_m2:g} m^2"
         ),
     }  # fmt: skip
+    if own_airframe:
+        why["rotor.blade_cd0"] = "the M100's effective Cd0 (the calibrated airframe: as fitted)"
+        why["drag_coefficient"] = (
+            f"the fitted body C_d A {cal.drag_area_m2:.4f} m^2 (the calibrated airframe), on this "
+            f"file's frontal area {target.frontal_area_m2:g} m^2"
+        )
     doc: dict[str, Any] = {
         "extends": target.name,
         "name": name,
@@ -198,7 +225,8 @@ def realistic_document(
         parts = key.split(".")
         for p in parts[:-1]:
             node = node.setdefault(p, {})
-        own = key == "drag_coefficient" and anchor.anchor == "measured"  # not from the fit
+        # not from the fit: the measured anchor's drag area of another airframe
+        own = key == "drag_coefficient" and anchor.anchor == "measured" and not own_airframe
         node[parts[-1]] = {"value": value, "source": why[key] if own else f"{source}: {why[key]}"}
     return doc
 

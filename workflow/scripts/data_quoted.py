@@ -1,0 +1,26 @@
+"""Snakemake script of rule ``data_quoted``: the data layer's numbers the report quotes
+(results/data/quoted.csv; sim.data.quoted)."""
+
+import json
+import sys
+
+from sim.data.prepare import load_summary
+from sim.data.quoted import data_quotes
+from sim.io import log_to_file
+
+
+def main(smk) -> None:
+    """Write the data layer's quoted numbers."""
+    log_to_file(smk.log[0])
+    with open(smk.input.floor, encoding="utf-8") as fh:
+        floor = json.load(fh)
+    with open(smk.input.wind, encoding="utf-8") as fh:
+        wind = json.load(fh)
+    qs = data_quotes(load_summary(smk.input.summary), floor, smk.params.exclude_flags, wind)
+    qs.write(smk.output.quoted)
+
+
+if __name__ == "__main__" and "snakemake" in globals():
+    main(snakemake)  # noqa: F821 - injected by Snakemake
+elif __name__ == "__main__":
+    sys.exit("run this script through Snakemake: snakemake --cores 2 data")
