@@ -160,6 +160,14 @@ exp1:
       avionics_power_w: [20.0, 5.0]        # component estimate (m100_rodrigues.yaml), mean and sd
     tilt_scale: 0.01               # tilt residual unit (tan of the tilt; ~0.6 deg)
     steady: {accel_ms2: 0.3, vz_ms: 0.5}  # steady cruise samples: |a_h| and |v_z| below these
+  # The validated envelope (rule exp1_envelope, results/exp1/envelope.csv): airspeed, advance
+  # ratio and wind are bounded above by this quantile of the steady cruise legs (flights), not by
+  # the single fastest leg; the vehicle quantities by their range over the flights.
+  envelope: {upper_quantile: 0.95}
+  # The validated envelope (rule exp1_envelope, results/exp1/envelope.csv): airspeed, advance
+  # ratio and wind are bounded above by this quantile of the steady cruise legs (flights), not by
+  # the single fastest leg; the vehicle quantities by their range over the flights.
+  envelope: {upper_quantile: 0.95}
   # DJI's published M100 flight times against the learned efficiencies (stock masses and packs,
   # hover at sea level, 25 C; sim.experiments.exp1.manufacturer): time to cut-off and to this
   # reserve; a second prediction with this avionics load (the calibration's prior mean, without

@@ -48,3 +48,39 @@ schuirmann1987: >-
   D. J. Schuirmann, "A comparison of the two one-sided tests procedure and the power approach for
   assessing the equivalence of average bioavailability", Journal of Pharmacokinetics and
   Biopharmaceutics 15(6), 657–680 (1987), doi:10.1007/BF01068419.
+todorov2012mujoco: >-
+  E. Todorov, T. Erez, Y. Tassa, "MuJoCo: A physics engine for model-based control", 2012
+  IEEE/RSJ International Conference on Intelligent Robots and Systems (IROS), pp. 5026–5033,
+  doi:10.1109/IROS.2012.6386109.
+px4: >-
+  L. Meier, D. Honegger, M. Pollefeys, "PX4: A node-based multithreaded open source robotics
+  framework for deeply embedded platforms", 2015 IEEE International Conference on Robotics and
+  Automation (ICRA), pp. 6235–6240, doi:10.1109/ICRA.2015.7140074.
+lee2010geometric: >-
+  T. Lee, M. Leok, N. H. McClamroch, "Geometric tracking control of a quadrotor UAV on SE(3)",
+  49th IEEE Conference on Decision and Control (CDC), 2010, pp. 5420–5425,
+  doi:10.1109/CDC.2010.5717652.
+leishman2006: >-
+  J. G. Leishman, Principles of Helicopter Aerodynamics, 2nd ed., Cambridge University Press,
+  2006.
+martin2010: >-
+  P. Martin, E. Salaün, "The true role of accelerometer feedback in quadrotor control", 2010 IEEE
+  International Conference on Robotics and Automation (ICRA), pp. 1623–1629,
+  doi:10.1109/ROBOT.2010.5509980.
+drela2007: >-
+  M. Drela, "First-order DC electric motor model", MIT Aeronautics and Astronautics, 2007.
+russell2016: >-
+  C. Russell, J. Jung, G. Willink, B. Glasner, "Wind Tunnel and Hover Performance Test Results for
+  Multicopter UAS Vehicles", AHS International 72nd Annual Forum, West Palm Beach, 2016 (NASA
+  NTRS 20160007399).
+difranco2016: >-
+  C. Di Franco, G. Buttazzo, "Coverage path planning for UAVs photogrammetry with energy and
+  resolution constraints", Journal of Intelligent & Robotic Systems 83, 445–462 (2016),
+  doi:10.1007/s10846-016-0348-x.
+chang2016: >-
+  K. Chang, P. Rammos, S. A. Wilkerson, M. Bundy, S. A. Gadsden, "LiPo battery energy studies for
+  improved flight performance of unmanned aerial systems", Proc. SPIE 9837, 98370W (2016),
+  doi:10.1117/12.2223352.
+mil8785c: >-
+  MIL-F-8785C, Military Specification: Flying Qualities of Piloted Airplanes, US Department of
+  Defense, 1980 (the Dryden turbulence model, sec. 3.7).

@@ -100,6 +100,14 @@ evidence:
   n/a: {name: "–"}
   data: {name: data}
 
+parameter:
+  rotor_factor: {name: rotor factor (κ and C_d0 multiplier)}
+  rotor_drag_coefficient: {name: rotor drag coefficient}
+  drag_area_m2: {name: body drag area}
+  package_drag_area_m2: {name: parcel drag area}
+  avionics_power_w: {name: avionics load}
+  interference: {name: "speed-shape parameter (slope of κ(μ))"}
+
 quantity:
   airspeed_ms: {name: airspeed, unit: m/s}
   advance_ratio: {name: advance ratio μ, unit: "–"}
@@ -108,9 +116,32 @@ quantity:
   payload_fraction: {name: payload fraction, unit: "–"}
   wind_ms: {name: mean wind, unit: m/s}
 
+claim:
+  energy: {name: "Minimum mission energy (the paper's Table 4)"}
+  density: {name: "Air-density changes (the paper's sec. 2.3)"}
+
 # One mark per cause, used in tables (footnote("key") prints the mark; notes explain it).
 footnote:
   infeasible_pack: {mark: "†", text: the real pack cannot complete the mission (flown with a larger pack to finish the curve)}
   failed_run: {mark: "‡", text: the closed-loop run failed (diverged or left its track); no energy}
   not_bracketed: {mark: "§", text: "optimum not bracketed by flown speeds: at the flown limit"}
   extrapolated: {mark: "*", text: extrapolated beyond the validated envelope}
+
+# Symbols and terms of the glossary (in order).
+symbol:
+  mu: {name: μ, definition: "advance ratio: in-plane airspeed of a rotor over its blade-tip speed, V_ip/(ΩR)"}
+  kappa: {name: "κ, κ₀", definition: "induced-power factor (κ₀ in hover); κ(μ) = κ₀(1 + s μ)"}
+  s: {name: s, definition: "speed-shape parameter: slope of κ with μ"}
+  fr: {name: f_r, definition: "rotor factor: the calibration's multiplier of κ₀ and C_d0"}
+  fm: {name: FM, definition: "hover figure of merit: ideal (momentum-theory) over actual rotor power"}
+  c: {name: c, definition: "rotor-drag coefficient: in-plane rotor drag H = c T μ"}
+  cda: {name: C_D A, definition: "body drag area: drag force over dynamic pressure"}
+  cd0: {name: C_d0, definition: "blade profile-drag coefficient"}
+  sigma: {name: σ, definition: "rotor solidity (blade area over disc area)"}
+  vh: {name: v_h, definition: "hover induced velocity, (T/2ρA)^(1/2)"}
+  pav: {name: P_av, definition: "constant avionics load at the battery"}
+  dl: {name: disc loading, definition: "weight over the total rotor disc area"}
+  envelope: {name: validated envelope, definition: "the ranges of airspeed, μ, disc loading, thrust share, payload fraction and wind covered by the calibration flights"}
+  floor: {name: condition-mean floor, definition: "each flight predicted by the mean energy of the other flights of its condition: the best any model of the programmed conditions can do"}
+  true_mean: {name: true-mean estimate, definition: "the floor with the noise of the mean of the other flights removed"}
+  bracketed: {name: bracketed optimum, definition: "an optimum with completed flown speeds on both sides; otherwise at the flown limit"}

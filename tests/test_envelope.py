@@ -112,12 +112,16 @@ def _states(n=6):
 
 def test_envelope_from_states_ranges_legs_and_flights():
     env = envelope_from_states(M100, _states(), {1: 2.0, 2: 6.5, 3: 1.0}, "unit test", ("m100",))
-    assert env.ranges["airspeed_ms"] == pytest.approx((0.0, 8.05))
+    # two steady legs, means 4.1 and 8.05 m/s: the bound is their 95th percentile
+    assert env.ranges["airspeed_ms"] == pytest.approx((0.0, 4.1 + 0.95 * (8.05 - 4.1)))
+    assert env.observed["airspeed_ms"] == pytest.approx((4.1, 8.05))
+    full = envelope_from_states(M100, _states(), {1: 2.0, 2: 6.5, 3: 1.0}, "x", upper_quantile=1)
+    assert full.ranges["airspeed_ms"] == pytest.approx((0.0, 8.05))
     lo, hi = env.ranges["payload_fraction"]
     assert lo == 0.0 and hi == pytest.approx(0.5 / (M100.mass_kg + 0.5))
     w = (M100.mass_kg + np.array([0.0, 0.5])) * STANDARD_GRAVITY_MS2
     assert env.ranges["disc_loading_n_m2"] == pytest.approx(tuple(w / M100.disc_area_m2))
-    assert env.ranges["wind_ms"] == (0.0, 6.5)
+    assert env.ranges["wind_ms"] == pytest.approx((0.0, 6.05))  # 95th percentile of 1, 2, 6.5
     assert 0.05 < env.ranges["advance_ratio"][1] < 0.12
     assert env.counts["airspeed_ms"] == 2  # two steady legs
     assert set(env.ranges) == set(QUANTITIES)

@@ -59,15 +59,24 @@ FIG_SIZE_IN = (6.8, 3.0)
 A4_PT = (595.28, 841.89)  # ISO 216 A4 in PostScript points
 SECTION_TITLES = (
     "Abstract",
-    "Data",
+    "Introduction",
     "Methods",
     "Experiment 1: validation against the real flights",
-    "The paper's equations against the paper's numbers",
-    "Experiment 2: optimal cruise speed",
-    "Experiment 3: environmental effects",
-    "Discussion",
-    "Provenance",
+    "Experiment 2: the optimal cruise speed",
+    "Experiment 3: wind, temperature and humidity",
+    "Discussion: the paper's claims",
+    "Limitations",
+    "Conclusions",
+    "Glossary",
     "References",
+)
+SUPPLEMENT_TITLES = (
+    "The flights",
+    "Experiment 1 in detail",
+    "The paper's equations against the paper's numbers",
+    "Experiment 2 in detail",
+    "Experiment 3 in detail",
+    "Provenance",
 )
 
 
@@ -87,9 +96,10 @@ def _save_figure(stem: Path, seed: int) -> None:
 
 
 TEST_TEMPLATE = """{% import "macros.html.j2" as m %}
-<p>The test table ({{ ref("tab:test") }}) and figure ({{ ref("fig:test") }}).</p>
-{{ m.table(table) }}
-{{ m.figure(fig, medium) }}
+<p>The test table ({{ ref("tab:test") }}) and figure ({{ ref("fig:test") }}); the test value is
+{{ q("data.n.flights") }}.</p>
+{% set cap %}Test values.{% endset %}{{ m.table(table, cap) }}
+{% set cap %}A test plot of power against time.{% endset %}{{ m.figure(fig, medium, cap) }}
 """
 
 
@@ -98,19 +108,17 @@ def _test_section() -> Section:
         df = ctx.csv("values", ["name", "value"])
         table = ctx.table(
             "tab:test",
-            "Test values.",
             [f.Column("name", "Name", numeric=False), f.Column("value", "Value", "W", f.fixed(2))],
             df.to_dict("records"),
         )
-        fig = ctx.figure("fig:test", "plot", "A test plot of power against time.")
-        ctx.summarise(f"The test value is {f.qty(df['value'].max(), 'W', 2)}.")
+        fig = ctx.figure("fig:test", "plot")
         return {"table": table, "fig": fig}
 
     return Section(
         key="zz_test",
         title="Test section",
         order=95,
-        template="sections/zz_test.html.j2",
+        template="main/zz_test.html.j2",
         build=build,
         inputs=lambda cfg: {
             "values": f"{cfg['paths']['results']}/test/values.csv",
@@ -142,7 +150,7 @@ def make_tree(root: Path) -> tuple[Path, list[Section]]:
     shutil.copy(REPO / "workflow" / "resources" / "paper_values.yaml", paper_values)
     templates = root / "report"
     shutil.copytree(REPO / "report", templates)
-    (templates / "sections" / "zz_test.html.j2").write_text(TEST_TEMPLATE)
+    (templates / "main" / "zz_test.html.j2").write_text(TEST_TEMPLATE)
     results = root / CONFIG["paths"]["results"]
     for i, stem in enumerate(_declared_figures()):
         _save_figure(root / stem, seed=i)
@@ -170,6 +178,8 @@ def rendered(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
         root=root,
         html_out=out / "report.html",
         pdf_out=out / "report.pdf",
+        supplement_html_out=out / "supplement.html",
+        supplement_pdf_out=out / "supplement.pdf",
         templates=templates,
         sections=sections,
     )

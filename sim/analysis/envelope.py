@@ -65,6 +65,7 @@ class Quantity:
     label: str
     description: str
     lower_bounded: bool
+    short: str = ""
 
 
 QUANTITIES: dict[str, Quantity] = {
@@ -73,26 +74,27 @@ QUANTITIES: dict[str, Quantity] = {
         Quantity(
             "airspeed_ms", "m/s", "airspeed",
             "horizontal air-relative speed of the steady cruise legs (leg means), from hover",
-            False,
+            False, "airspeed",
         ),
         Quantity(
             "advance_ratio", "-", "advance ratio mu",
             "V_inplane / (Omega R) of the rotors at those legs (model rotor state), from hover",
-            False,
+            False, "mu",
         ),
         Quantity(
             "disc_loading_n_m2", "N/m^2", "disc loading",
-            "weight / total rotor disc area of the flights", True,
+            "weight / total rotor disc area of the flights", True, "disc loading",
         ),
         Quantity(
             "hover_thrust_share", "-", "hover thrust share",
-            "weight / maximum total thrust of the flights", True,
+            "weight / maximum total thrust of the flights", True, "thrust share",
         ),
         Quantity(
             "payload_fraction", "-", "payload fraction",
-            "payload / take-off mass of the flights", True,
+            "payload / take-off mass of the flights", True, "payload fraction",
         ),
-        Quantity("wind_ms", "m/s", "wind", "mean wind speed of the flights, from calm", False),
+        Quantity("wind_ms", "m/s", "wind", "mean wind speed of the flights, from calm", False,
+                 "wind"),
     )
 }  # fmt: skip
 
@@ -145,6 +147,13 @@ class Evidence:
         parts = [f"transferred from {self.transfer_from}"] if self.transfer_from else []
         return "; ".join(parts + [e.text() for e in self.excursions])
 
+    def short(self) -> str:
+        """A compact form for table cells: ``transfer; airspeed x1.41; mu x1.43``."""
+        parts = ["transfer"] if self.transfer_from else []
+        for e in self.excursions:
+            parts.append(f"{QUANTITIES[e.quantity].short} x{e.ratio:.2f}")
+        return "; ".join(parts)
+
     def as_columns(self) -> dict[str, str]:
         """``{evidence, evidence_detail}`` for a result table row."""
         return {"evidence": self.kind, "evidence_detail": self.detail()}
@@ -163,6 +172,8 @@ class Envelope:
     vehicles: tuple[str, ...] = ()
     source: str = ""
     counts: Mapping[str, int] = field(default_factory=dict, compare=False)
+    observed: Mapping[str, tuple[float, float]] = field(default_factory=dict, compare=False)
+    upper_quantile: float = field(default=1.0, compare=False)
 
     def __post_init__(self) -> None:
         others = tuple(dict.fromkeys(v for v in self.vehicles if v and v != self.vehicle))
@@ -182,16 +193,20 @@ class Envelope:
 
     # ----- serialisation ----------------------------------------------------------------------
     def to_frame(self) -> pd.DataFrame:
-        """One row per quantity: ``quantity, unit, min, max, lower_bounded, n, description,
-        vehicle, vehicles, source``."""
+        """One row per quantity: ``quantity, unit, min, max`` (the range used), ``lower_bounded,
+        n, observed_min, observed_max, upper_bound`` (``max`` or the quantile that set ``max``),
+        ``description, vehicle, vehicles, source``."""
         rows = []
         for k, q in QUANTITIES.items():
             if k not in self.ranges:
                 continue
             lo, hi = self.ranges[k]
+            obs = self.observed.get(k, (math.nan, math.nan))
             rows.append({
                 "quantity": k, "unit": q.unit, "min": lo, "max": hi,
                 "lower_bounded": q.lower_bounded, "n": int(self.counts.get(k, 0)),
+                "observed_min": obs[0], "observed_max": obs[1],
+                "upper_bound": "max" if q.lower_bounded else f"q{100 * self.upper_quantile:g}",
                 "description": q.description, "vehicle": self.vehicle,
                 "vehicles": ";".join(self.family), "source": self.source,
             })  # fmt: skip
@@ -339,6 +354,7 @@ def envelope_from_states(
     source: str,
     vehicles: Iterable[str] = (),
     package_drag_area_m2: float = 0.0,
+    upper_quantile: float = 0.95,
 ) -> Envelope:
     """The envelope of calibration states (:func:`sim.experiments.exp1.states.measured_states`,
     concatenated with a ``flight`` column and, optionally, ``steady`` and ``leg``).
@@ -346,7 +362,9 @@ def envelope_from_states(
     ``spec`` is the calibrated vehicle (its rotor state gives the advance ratio at the measured
     states); ``flight_wind_ms`` the mean wind speed per flight. Airspeed and advance ratio are
     ranged over the means of the steady cruise legs (all states where no leg is marked steady,
-    e.g. hover-only logs).
+    e.g. hover-only logs), up to their ``upper_quantile`` (as the wind over the flights): the
+    fastest single leg, often one leg into the wind, is recorded (``observed``) but does not
+    set the bound. The vehicle quantities are ranged over the flights, min to max.
 
     Raises:
         ValueError: no states, or a missing column (named).
@@ -388,14 +406,20 @@ def envelope_from_states(
         "payload_fraction": fl_pay / fl_mass,
         "wind_ms": winds,
     }
-    ranges, counts = {}, {}
+    ranges, counts, observed = {}, {}, {}
     for k, arr in values.items():
         arr = arr[np.isfinite(arr)]
         if len(arr) == 0:
             continue
-        lo = float(arr.min()) if QUANTITIES[k].lower_bounded else 0.0
-        ranges[k] = (lo, float(arr.max()))
+        if QUANTITIES[k].lower_bounded:
+            ranges[k] = (float(arr.min()), float(arr.max()))
+        else:
+            # bounded above by a high quantile of the legs (flights), not by the single fastest:
+            # one leg into the wind is not the evidence a range of conditions is
+            ranges[k] = (0.0, float(np.quantile(arr, upper_quantile)))
         counts[k] = len(arr)
+        observed[k] = (float(arr.min()), float(arr.max()))
     return Envelope(
-        vehicle=spec.name, ranges=ranges, vehicles=tuple(vehicles), source=source, counts=counts
-    )
+        vehicle=spec.name, ranges=ranges, vehicles=tuple(vehicles), source=source, counts=counts,
+        observed=observed, upper_quantile=upper_quantile,
+    )  # fmt: skip

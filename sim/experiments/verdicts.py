@@ -70,11 +70,23 @@ def _validation_rows(quoted: Mapping[str, float], quotes: Mapping[str, Any]) -> 
     for mode in ("plan", "replay"):
         v = _q(quoted, f"exp1.mape.{mode}.all")
         rows.append(_row(
-            claim="validation", order=1, kind="inside", subject=f"calibrated model, {mode}",
-            paper_hi=cap, ours_lo=v, ours_hi=v, unit="%", n=1, n_consistent=int(v < cap),
-            verdict="holds" if v < cap else "does not hold",
+            claim="validation", order=1, kind="inside",
+            subject=f"a calibrated model (ours), {mode}, route flights", paper_hi=cap,
+            ours_lo=v, ours_hi=v, unit="%", n=1, n_consistent=int(v < cap),
+            verdict=("holds (another model)" if v < cap else "does not hold (another model)"),
             depends_on="calibration on the training folds",
-            note="the paper's own MAPE is for its simulator on its flight set: not compared",
+            note="says what a model can reach on these flights, not what the paper's reached",
+        ))  # fmt: skip
+    ours0 = _q(quoted, "exp1.paperset.plan.paper.0")
+    paper0 = _q(quoted, "exp1.paper.table2.0")
+    if math.isfinite(ours0) and math.isfinite(paper0):
+        rows.append(_row(
+            claim="validation", order=1, kind="inside",
+            subject="a calibrated model (ours), planning, on the paper's flight set at 0 g",
+            paper_lo=paper0, paper_hi=paper0, ours_lo=ours0, ours_hi=ours0, unit="%", n=1,
+            n_consistent=int(ours0 <= paper0), verdict="not reproducible",
+            depends_on="the ground tests' near-zero energies",
+            note="like for like with the paper's set: its per-payload MAPE is not a flight MAPE",
         ))  # fmt: skip
     for tag in ("paper", "flown"):
         mass = _q(quoted, f"exp1.eq.mass.{tag}")
@@ -85,9 +97,9 @@ def _validation_rows(quoted: Mapping[str, float], quotes: Mapping[str, Any]) -> 
         cruise = _q(quoted, f"exp1.eq.{tag}.cruise.all")
         for subject, v, why in (
             ("Eqs. (3)-(9) vs whole flights", whole, "as the paper compares them"),
-            ("Eqs. (3)-(9) + simulated non-cruise energy", full, "the missing phases added"),
-            ("Eqs. (3)-(9) vs measured cruise", cruise, "cruise against cruise"),
-        ):
+            ("Eqs. (3)-(9) + simulated non-cruise energy", full,
+             f"the missing phases added; cruise against cruise {cruise:.1f} %"),
+        ):  # fmt: skip
             rows.append(_row(
                 claim="validation", order=1, kind="arithmetic", subject=subject, mass_kg=mass,
                 paper_hi=cap, ours_lo=v, ours_hi=v, unit="%", n=1, n_consistent=int(v < cap),
@@ -134,7 +146,7 @@ def _speed_rows(t4: pd.DataFrame, quotes: Mapping[str, Any]) -> list[dict]:
             ours_lo=float(np.nanmin(vs)) if len(vs) else math.nan,
             ours_hi=float(np.nanmax(vs)) if len(vs) else math.nan, unit="m/s", n=len(s),
             n_consistent=inside, verdict=verdict,
-            depends_on="transfer to the platform; rotor drag and body drag above 11 m/s",
+            depends_on="transfer; drag split above the flown airspeeds",
             note=f"{int(br.sum())} of {len(s)} optima bracketed by flown speeds",
         ))  # fmt: skip
     own = sim[~sim["platform"].isin(PAPER_PLATFORMS)]
@@ -170,7 +182,7 @@ def _energy_rows(t4: pd.DataFrame) -> list[dict]:
             parameter_set=ps, ours_lo=float(e.min()), ours_hi=float(e.max()), unit="Wh",
             paper_lo=float(lo.min()), paper_hi=float(hi.max()), n=len(s),
             n_consistent=int(ok.sum()), verdict=verdict,
-            depends_on="transfer to the platform; its pack and airframe",
+            depends_on="transfer; the platform's pack",
             note="minimum mission energy within the paper's Table 4 range of its platform",
         ))  # fmt: skip
     return rows
@@ -189,7 +201,7 @@ def _scenario_rows(
             subject="Eqs. (3)-(9), airspeed = ground speed - wind (our extension)",
             parameter_set="paper", paper_hi=cap, ours_lo=float(c.min()), ours_hi=float(c.max()),
             unit="%", n=len(eq), n_consistent=int(((c > 0) & (c <= cap)).sum()),
-            verdict=_cap_verdict(c, cap), depends_on="fixed ground speed (the calm optimum's)",
+            verdict=_cap_verdict(c, cap), depends_on="fixed ground speed",
             note="the paper does not state how wind enters its equations",
         ))  # fmt: skip
     sim = sel[sel["model"] == "sim"]
@@ -208,7 +220,7 @@ def _scenario_rows(
             ours_lo=float(c.min()) if len(c) else math.nan,
             ours_hi=float(c.max()) if len(c) else math.nan, unit="%", n=len(s),
             n_consistent=int(((c > 0) & (c <= cap)).sum()), verdict=verdict,
-            depends_on="fixed ground speed (the calm optimum's); transfer; wind above the flown",
+            depends_on="fixed ground speed; transfer; airspeed above the flown",
             note=why,
         ))  # fmt: skip
     return rows
@@ -259,9 +271,20 @@ def claims_table(
     return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
 
 
-def verdict_quotes(claims: pd.DataFrame) -> QuoteSet:
+def verdict_quotes(claims: pd.DataFrame, paper_quotes: Mapping[str, Any]) -> QuoteSet:
     """Counts of the claims table the Discussion quotes (``discussion.*``)."""
     qs = QuoteSet("results/discussion/claims.csv")
+    for key, q in paper_quotes.items():
+        for name, value in (q.get("values") or {}).items() if isinstance(q, Mapping) else ():
+            unit = "%" if name.endswith("_pct") else "m/s" if name.endswith("_ms") else ""
+            qs.add(
+                f"paper.{key}.{name.rsplit('_', 1)[0]}",
+                float(value),
+                unit,
+                0,
+                f"the paper's {key} claim: {name}",
+                source="report/paper_quotes.yaml",
+            )
     qs.add("discussion.n_claims", claims["claim"].nunique(), "", 0, "claims examined")
     for kind in ("arithmetic", "inside", "extrapolated", "method"):
         qs.add(f"discussion.n_rows.{kind}", int((claims["kind"] == kind).sum()), "", 0,

@@ -12,6 +12,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from markupsafe import Markup, escape
+
 from sim.reporting.inputs import ReportInputError, check_file
 
 __all__ = ["Labels"]
@@ -67,10 +69,13 @@ class Labels:
             raise ReportInputError(f"{self.path}: no label kind {kind!r}")
         return list(self.data[kind])
 
-    def __call__(self, kind: str, key: Any, form: str = "name") -> str:
-        """``label(kind, key[, "short"|"definition"])`` in templates."""
+    def __call__(self, kind: str, key: Any, form: str = "name") -> Markup:
+        """``label(kind, key[, "short"|"definition"])`` in templates, marked as a label
+        (``<span class="lbl">``): its words and digits are names, not results."""
         if form == "short":
-            return self.short(kind, key)
-        if form == "definition":
-            return self.definition(kind, key)
-        return self.name(kind, key)
+            text = self.short(kind, key)
+        elif form == "definition":
+            text = self.definition(kind, key)
+        else:
+            text = self.name(kind, key)
+        return Markup(f'<span class="lbl">{escape(text)}</span>')

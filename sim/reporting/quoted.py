@@ -98,9 +98,28 @@ class QuotedStore:
         text = item.formatted(decimals, signed=signed, unit=unit, absolute=absolute)
         return Markup(f'<span class="q" data-q="{escape(key)}">{escape(text)}</span>')
 
+    def range(self, lo_key: str, hi_key: str, *, signed: bool = False) -> Markup:
+        """``qr("lo", "hi")``: ``"14.2–15.7 m/s"``; one value when both ends print alike;
+        ``"−7.0 to +5.4 %"`` when an end is negative or signs are asked for."""
+        lo, hi = self.get(lo_key), self.get(hi_key)
+        a = lo.formatted(signed=signed, unit=False)
+        b = hi.formatted(signed=signed, unit=False)
+        unit = hi.unit if hi.unit and hi.unit != "-" else ""
+        sep = " to " if (signed or a.startswith("−") or b.startswith("−")) else "–"
+        text = a if a == b else f"{a}{sep}{b}"
+        if unit and text != MISSING:
+            text += f"\u00a0{unit}"
+        keys = escape(f"{lo_key} {hi_key}")
+        return Markup(f'<span class="q" data-q="{keys}">{escape(text)}</span>')
+
     def value(self, key: str) -> float:
         """``qv("key")``: the raw value (NaN when missing) for conditions in templates."""
         return self.get(key).value
+
+    def has(self, key: str) -> bool:
+        """``qhas("key")``: whether the run quotes ``key`` (a case the configuration may leave
+        out, e.g. a platform of a reduced run)."""
+        return key in self.items
 
     def text(self, key: str) -> str:
         """``qt("key")``: a quoted text value."""

@@ -33,6 +33,8 @@ from sim.reporting.inputs import ReportInputError, read_csv, read_json
 
 #: The two documents: the report (at most ~20 pages) and its supplement (tables "S1", ...).
 DOCUMENTS: tuple[str, ...] = ("main", "supplement")
+#: Tables with more rows than this may break across pages (shorter ones move to the next page).
+LONG_TABLE_ROWS = 12
 #: Number prefix of each document's figures and tables.
 PREFIX = {"main": "", "supplement": "S"}
 
@@ -119,10 +121,12 @@ class Numbering:
         (its Tables 2-4, Figures 1-3), so every reference says whose it is: ours through this
         function, the paper's through :func:`paper_ref`."""
         try:
-            _doc, item = self.labels[label]
+            doc, item = self.labels[label]
         except KeyError as exc:
             raise RegistryError(f"reference to unknown figure/table label {label!r}") from exc
         kind = "Figure" if isinstance(item, Figure) else "Table"
+        if doc != "main":  # "Table S3": the S says whose it is
+            return f"{kind}\u00a0{item.number}"
         return f"{'Our' if cap else 'our'} {kind}\u00a0{item.number}"
 
     def ref_cap(self, label: str) -> str:
@@ -192,11 +196,14 @@ class BuildContext:
         are written in the section's partial). ``css_class``: ``"small"`` for a wide table;
         ``mono_notes``: monospace lines under the notes (e.g. full hashes); ``source``: the
         result file(s) the rows come from (printed under the table)."""
+        rows = list(rows)
+        if len(rows) > LONG_TABLE_ROWS and "long" not in css_class.split():
+            css_class = f"{css_class} long".strip()  # may break across pages
         tab = Table(
             label=label,
             caption="",
             columns=list(columns),
-            rows=list(rows),
+            rows=rows,
             css_class=css_class,
             mono_notes=tuple(mono_notes),
             source=source,

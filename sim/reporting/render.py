@@ -18,7 +18,7 @@ from typing import Any
 
 import jinja2
 import yaml
-from markupsafe import Markup
+from markupsafe import Markup, escape
 
 from sim.reporting.formatting import FILTERS
 from sim.reporting.inputs import ReportInputError
@@ -193,6 +193,12 @@ def _environment(templates: Path) -> jinja2.Environment:
     return env
 
 
+def literal(text: str) -> Markup:
+    """``lit("0.7–2.1")``: a number of the text that is not a result (a literature value, a
+    definition), marked as such so that the tests can tell it from a result typed by hand."""
+    return Markup(f'<span class="lit">{escape(str(text))}</span>')
+
+
 @dataclass
 class RenderState:
     """What the templates share across both documents: numbering, citations, quoted numbers."""
@@ -232,8 +238,11 @@ def render_html(
         "q": state.quoted,
         "qv": state.quoted.value,
         "qt": state.quoted.text,
+        "qhas": state.quoted.has,
+        "qr": state.quoted.range,
         "label": state.labels,
         "mark": state.labels.mark,
+        "lit": literal,
     }
     parts = []
     for s, variables in built:

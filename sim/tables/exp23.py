@@ -44,6 +44,7 @@ _EVIDENCE = (
     _s("evidence", values=EVIDENCE_CLASSES),
     _s("evidence_detail", null=True),
     _s("evidence_outside", null=True),
+    _s("evidence_short", null=True),
 )
 
 

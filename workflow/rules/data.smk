@@ -134,6 +134,9 @@ rule data_quoted:
         wind=rules.wind_convention.output.json,
     output:
         quoted=f"{RESULTS}/data/quoted.csv",
+        kinds=f"{RESULTS}/data/flight_kinds.csv",
+        qc=f"{RESULTS}/data/qc_flags.csv",
+        groups=f"{RESULTS}/data/energy_groups.csv",
     params:
         exclude_flags=config["data"]["floor"]["exclude_flags"],
     log:

@@ -267,10 +267,12 @@ rule exp1_quoted:
         validation_planning=rules.exp1_aggregate.output.validation_planning,
         envelope=rules.exp1_envelope.output.envelope,
         code=EXP1_CODE,
+        peers_code=PEERS_CODE,
     output:
         quoted=f"{EXP1}/quoted.csv",
+        peer_sources=f"{EXP1}/peer_sources.csv",
     params:
-        exp1={"fit": {"physics": config["exp1"]["fit"]["physics"]}},
+        exp1={"fit": {"physics": config["exp1"]["fit"]["physics"]}, "platform": config["exp1"]["platform"]},
         targets=config["report"]["targets"],
     log:
         f"{LOGS}/exp1/exp1_quoted.log",

@@ -129,6 +129,7 @@ rule exp2_figures:
     input:
         speed_curves=rules.exp2_aggregate.output.speed_curves,
         table4=rules.exp2_aggregate.output.table4,
+        envelope=rules.exp1_envelope.output.envelope,
     output:
         png=f"{EXP2}/figures/figure2.png",
         svg=f"{EXP2}/figures/figure2.svg",
@@ -152,7 +153,7 @@ rule exp2_quoted:
     output:
         quoted=f"{EXP2}/quoted.csv",
     params:
-        cfg={k: config["exp2"][k] for k in ("mission", "speeds")},
+        cfg={k: config["exp2"][k] for k in ("mission", "speeds", "transfer", "speeds_beyond")},
     log:
         f"{LOGS}/exp2/exp2_quoted.log",
     benchmark:

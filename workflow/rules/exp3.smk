@@ -66,6 +66,7 @@ rule exp3_aggregate:
         exp2_batches=expand(f"{EXP2_RES}/batches/{{batch}}.csv", batch=EXP3_FROM_EXP2),
         beyond=expand(f"{EXP3_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
         exp2_beyond=expand(f"{EXP2_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+        paper_values=PAPER_VALUES,
         envelope=rules.exp1_envelope.output.envelope,
         platforms=REALISTIC_FILES,
     output:

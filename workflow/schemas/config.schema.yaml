@@ -303,6 +303,17 @@ properties:
     - stats
     - figures
     properties:
+      envelope:
+        type: object
+        additionalProperties: false
+        required: [upper_quantile]
+        properties:
+          upper_quantile:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: Quantile of the steady cruise legs (flights) that bounds airspeed, advance ratio and wind from above.
+        description: The validated envelope of the calibration (rule exp1_envelope).
       manufacturer:
         type: object
         additionalProperties: false

@@ -1,12 +1,13 @@
 """Snakemake script of rule ``data_quoted``: the data layer's numbers the report quotes
-(results/data/quoted.csv; sim.data.quoted)."""
+(results/data/quoted.csv) and its summary tables (flight kinds, QC flags, energy groups;
+sim.data.quoted)."""
 
 import json
 import sys
 
 from sim.data.prepare import load_summary
-from sim.data.quoted import data_quotes
-from sim.io import log_to_file
+from sim.data.quoted import data_quotes, energy_groups, flight_kinds, qc_counts
+from sim.io import log_to_file, write_csv_atomic
 
 
 def main(smk) -> None:
@@ -16,8 +17,12 @@ def main(smk) -> None:
         floor = json.load(fh)
     with open(smk.input.wind, encoding="utf-8") as fh:
         wind = json.load(fh)
-    qs = data_quotes(load_summary(smk.input.summary), floor, smk.params.exclude_flags, wind)
+    summary = load_summary(smk.input.summary)
+    qs = data_quotes(summary, floor, smk.params.exclude_flags, wind)
     qs.write(smk.output.quoted)
+    write_csv_atomic(flight_kinds(summary), smk.output.kinds)
+    write_csv_atomic(qc_counts(summary), smk.output.qc)
+    write_csv_atomic(energy_groups(summary), smk.output.groups)
 
 
 if __name__ == "__main__" and "snakemake" in globals():

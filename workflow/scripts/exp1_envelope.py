@@ -32,7 +32,8 @@ def main(smk) -> None:
     cal = calibration_from_row(fits.loc["mean"])
     replays = build_replays(samples, summary, flights, params)
     source = f"Experiment 1 calibration flights ({len(flights)} route flights of {spec.name})"
-    env = calibration_envelope(spec, cal, replays, cfg["fit"], source)
+    q = float(cfg["envelope"]["upper_quantile"])
+    env = calibration_envelope(spec, cal, replays, cfg["fit"], source, q)
     write_csv_atomic(env.to_frame(), smk.output.envelope)
     for k, (lo, hi) in env.ranges.items():
         logging.info("envelope %s: %.4g .. %.4g", k, lo, hi)

@@ -1,5 +1,6 @@
 """Snakemake script of rule ``exp1_quoted``: the numbers of Experiment 1 the report quotes
-(results/exp1/quoted.csv; sim.experiments.exp1.quoted)."""
+(results/exp1/quoted.csv; sim.experiments.exp1.quoted) and the peers' provenance
+(results/exp1/peer_sources.csv; sim.models.peers.peer_notes)."""
 
 import logging
 import sys
@@ -7,7 +8,8 @@ import sys
 import pandas as pd
 
 from sim.experiments.exp1.quoted import exp1_quotes
-from sim.io import log_to_file
+from sim.io import log_to_file, write_csv_atomic
+from sim.models.peers import peer_notes
 
 TABLES = (
     "table2",
@@ -31,6 +33,7 @@ def main(smk) -> None:
     tables = {name: pd.read_csv(getattr(smk.input, name)) for name in TABLES}
     qs = exp1_quotes(tables, smk.params.exp1, smk.params.targets)
     qs.write(smk.output.quoted)
+    write_csv_atomic(peer_notes(), smk.output.peer_sources)
     logging.info("%d quoted numbers", len(qs))
 
 

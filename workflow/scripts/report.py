@@ -11,7 +11,7 @@ from pathlib import Path
 from sim.io import atomic_path, log_to_file
 from sim.reporting.provenance import content_hashes
 from sim.reporting.registry import report_inputs
-from sim.reporting.render import render_report
+from sim.reporting.render import quoted_paths, render_report
 
 
 def main(smk) -> None:
@@ -37,7 +37,8 @@ def main(smk) -> None:
         log.exception("report rendering failed")
         raise
     # the reproducible part: sha256sum listing of every table and figure shown (and the data)
-    content = content_hashes(declared, Path.cwd(), declared["provenance__manifest"])
+    shown = {**declared, **quoted_paths(config)}
+    content = content_hashes(shown, Path.cwd(), declared["s_provenance__manifest"])
     with atomic_path(smk.output.content) as tmp:
         tmp.write_text(content["listing"], encoding="utf-8")
     log.info("content digest %s (%d files)", content["digest"], len(content["files"]))

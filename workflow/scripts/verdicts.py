@@ -16,15 +16,16 @@ def main(smk) -> None:
     log_to_file(smk.log[0])
     quoted = pd.concat([read_quoted(p) for p in smk.input.quoted], ignore_index=True)
     values = dict(zip(quoted["key"], quoted["value"], strict=True))
+    quotes = read_yaml(smk.input.quotes, "paper quotes")
     claims = claims_table(
         values,
         pd.read_csv(smk.input.table4),
         pd.read_csv(smk.input.table3),
         pd.read_csv(smk.input.densities),
-        read_yaml(smk.input.quotes, "paper quotes"),
+        quotes,
     )
     write_csv_atomic(claims, smk.output.claims)
-    verdict_quotes(claims).write(smk.output.quoted)
+    verdict_quotes(claims, quotes).write(smk.output.quoted)
 
 
 if __name__ == "__main__" and "snakemake" in globals():

@@ -46,8 +46,10 @@ def calibration_envelope(
     replays: Mapping[int, tuple[FlightReplay, pd.DataFrame]],
     fit_cfg: Mapping[str, Any],
     source: str,
+    upper_quantile: float = 0.95,
 ) -> Envelope:
-    """The envelope of the calibration flights ``replays`` (module docstring)."""
+    """The envelope of the calibration flights ``replays`` (module docstring; the upper
+    quantile of :func:`sim.analysis.envelope.envelope_from_states`)."""
     states = training_states(replays, fit_cfg)
     wind = {int(f): math.hypot(*rep.environment.wind_enu_ms[:2]) for f, (rep, _) in replays.items()}
     return envelope_from_states(
@@ -57,4 +59,5 @@ def calibration_envelope(
         source,
         airframe_family(spec),
         cal.package_drag_area_m2,
+        upper_quantile,
     )

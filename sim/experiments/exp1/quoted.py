@@ -26,8 +26,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from sim.analysis.stats import linear_trend
+from sim.analysis.stats import DEFAULT_ALPHA, DEFAULT_POWER, linear_trend
 from sim.quoting import QuoteSet
+from sim.vehicle.spec import load_platform
 
 __all__ = ["PAYLOADS", "exp1_quotes"]
 
@@ -226,6 +227,16 @@ def _add_tests(qs: QuoteSet, t2: pd.DataFrame, t2p: pd.DataFrame) -> None:
     tested = both[pd.to_numeric(both["tost_p"], errors="coerce").notna()
                   & (both["payload_g"].astype(str) != "all")]  # fmt: skip
     qs.add("exp1.tests.n", len(tested), "", 0, "payload-mode cases with tests", source=src)
+    qs.add("exp1.tests.alpha", DEFAULT_ALPHA, "", 2, "significance level of the tests",
+           source="sim.analysis.stats")  # fmt: skip
+    qs.add(
+        "exp1.tests.power_pct",
+        100.0 * DEFAULT_POWER,
+        "%",
+        0,
+        "power at which the detectable bias is stated",
+        source="sim.analysis.stats",
+    )
     qs.add("exp1.tests.tost_equivalent", int((tested["tost_verdict"] == "equivalent").sum()), "",
            0, "cases the TOST shows equivalent within the margin", source=src)  # fmt: skip
     qs.add("exp1.tests.t_rejects", int((tested["paired_p"].astype(float) < 0.05).sum()), "", 0,
@@ -334,4 +345,13 @@ def exp1_quotes(
     _add_manufacturer(qs, tables["manufacturer_check"], float(targets["manufacturer_pct"]))
     _add_paper_set(qs, tables["table2_paper_set"])
     _add_envelope(qs, tables["envelope"])
+    spec = load_platform(cfg["platform"])
+    qs.add(
+        "exp1.spec.profile_k",
+        spec.rotor.profile_k,
+        "",
+        2,
+        "profile-power factor K of the rotors",
+        source=f"platform file {spec.name}",
+    )
     return qs

@@ -42,7 +42,7 @@ __all__ = [
 
 ARITHMETIC = "arithmetic"
 NOT_APPLICABLE = "n/a"
-EVIDENCE_COLUMNS = ("evidence", "evidence_detail", "evidence_outside")
+EVIDENCE_COLUMNS = ("evidence", "evidence_detail", "evidence_outside", "evidence_short")
 _PAPER_DETAIL = "the paper's Eqs. (3)-(9) as written (exact arithmetic)"
 
 
@@ -73,15 +73,21 @@ def row_evidence(
     the paper set's); ``platform`` is the base name (the vehicle the row is about).
     """
     if model == "paper":
-        return {"evidence": ARITHMETIC, "evidence_detail": _PAPER_DETAIL, "evidence_outside": ""}
+        return {"evidence": ARITHMETIC, "evidence_detail": _PAPER_DETAIL, "evidence_outside": "",
+                "evidence_short": "Eqs. (3)-(9)"}  # fmt: skip
     if not (math.isfinite(speed_ms) and math.isfinite(payload_kg)):
-        return {"evidence": NOT_APPLICABLE, "evidence_detail": why_missing, "evidence_outside": ""}
+        return {"evidence": NOT_APPLICABLE, "evidence_detail": why_missing, "evidence_outside": "",
+                "evidence_short": ""}  # fmt: skip
     spec = spec_of(platform, parameter_set)
     v_air = airspeed_ms(speed_ms, wind_along_ms, wind_cross_ms)
     wind = math.hypot(wind_along_ms, wind_cross_ms)
     point = operating_point(spec, payload_kg, v_air, wind, rho if math.isfinite(rho) else 1.18)
     ev = classify(envelope, point, vehicle=platform)
-    return {**ev.as_columns(), "evidence_outside": ";".join(ev.outside)}
+    return {
+        **ev.as_columns(),
+        "evidence_outside": ";".join(ev.outside),
+        "evidence_short": ev.short(),
+    }
 
 
 def add_evidence(

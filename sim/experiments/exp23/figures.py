@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 from scipy.interpolate import CubicSpline
 
-from sim.plot_style import OKABE_ITO, STYLE, save_figure
+from sim.plot_style import OKABE_ITO, STYLE, platform_colour, save_figure, shades
 
 __all__ = ["figure2", "figure3", "scenario_label", "wind_optimal_figure"]
 
@@ -30,6 +30,7 @@ PLATFORM_LABELS = {
     "typhoon_h480": "Typhoon H480",
     "octocopter": "Octocopter",
     "m100": "DJI M100",
+    "m100_rodrigues": "M100 (instrumented)",
 }
 
 
@@ -104,84 +105,131 @@ def scenario_label(row: pd.Series | dict, base_t: float, base_rh: float) -> str:
     return f"{name} (calm)" if name else "calm"
 
 
-def _panels(n: int) -> tuple[plt.Figure, np.ndarray]:
-    fig, axes = plt.subplots(1, n, figsize=(2.45 * n + 0.4, 2.9), squeeze=False)
-    return fig, axes[0]
-
-
-SET_LABELS = {"paper": "paper parameter set", "realistic": "realistic parameter set"}
+SET_LABELS = {"realistic": "M100-calibrated set", "paper": "paper-geometry set"}
+#: platforms in figure order (the paper's three, then the instrumented M100)
+PLATFORM_ORDER = ("iris", "typhoon_h480", "octocopter", "m100_rodrigues")
 
 
 def _sets(frame: pd.DataFrame) -> list[str]:
     if "parameter_set" not in frame:
         return ["paper"]
-    return [s for s in ("paper", "realistic") if s in set(frame["parameter_set"])]
+    return [s for s in ("realistic", "paper") if s in set(frame["parameter_set"])]
 
 
 def _of_set(frame: pd.DataFrame, ps: str) -> pd.DataFrame:
     return frame[frame["parameter_set"] == ps] if "parameter_set" in frame else frame
 
 
-def _figure2_panel(ax, sub: pd.DataFrame, t4: pd.DataFrame, platform: str, models) -> None:
-    for i, m in enumerate(sorted(sub["payload_kg"].unique())):
-        col = OKABE_ITO[i % len(OKABE_ITO)]
-        for model, ls in models:
-            c = sub[(sub["payload_kg"] == m) & (sub["model"] == model)].sort_values("speed_ms")
+def _runs(x: np.ndarray, y: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The contiguous runs of finite points (a failed point ends a run): curves are never drawn
+    across a failed run."""
+    ok = np.isfinite(y)
+    out, start = [], None
+    for i, flag in enumerate([*ok, False]):
+        if flag and start is None:
+            start = i
+        elif not flag and start is not None:
+            out.append((x[start:i], y[start:i]))
+            start = None
+    return out
+
+
+def _curve(ax, x: np.ndarray, y: np.ndarray, **kw) -> None:
+    first = True
+    for xr, yr in _runs(x, y):
+        xs, ys = _spline(xr, yr) if len(xr) >= 4 else (xr, yr)
+        ax.plot(xs, ys, **({**kw} if first else {**kw, "label": None}))
+        first = False
+
+
+def _shade_beyond(ax, v_from: float) -> None:
+    """Shade the speeds whose airspeed lies beyond the validated envelope (calm air)."""
+    if np.isfinite(v_from):
+        lo, hi = ax.get_xlim()
+        if v_from < hi:
+            ax.axvspan(max(v_from, lo), hi, color="#000000", alpha=0.06, lw=0, zorder=0)
+            ax.set_xlim(lo, hi)
+
+
+def _figure2_panel(ax, sub: pd.DataFrame, t4: pd.DataFrame, platform: str, eq: bool) -> None:
+    payloads = sorted(sub["payload_kg"].unique())
+    cols = shades(platform_colour(platform), len(payloads))
+    for m, col in zip(payloads, cols, strict=True):
+        c = sub[(sub["payload_kg"] == m) & (sub["model"] == "sim")].sort_values("speed_ms")
+        x, y = c["speed_ms"].to_numpy(float), c["energy_wh"].to_numpy(float)
+        _curve(ax, x, y, ls="-", color=col, lw=1.3, label=f"{m:g} kg")
+        feas = c["feasible"].to_numpy().astype(bool)
+        ax.plot(x[feas], y[feas], "o", ms=2.4, color=col)
+        ax.plot(x[~feas & np.isfinite(y)], y[~feas & np.isfinite(y)], "o", ms=3.2, mfc="white",
+                mec=col, mew=0.8)  # fmt: skip
+        o = t4[(t4["platform"] == platform) & (t4["payload_kg"] == m) & (t4["model"] == "sim")]
+        vcol, ecol = "v_opt_closed_loop_ms", "e_min_closed_loop_wh"
+        if vcol not in o or not len(o) or not np.isfinite(o[vcol].iloc[0]):
+            vcol, ecol = "v_opt_ms", "e_min_wh"
+        if len(o) and np.isfinite(o[vcol].iloc[0]):
+            br = str(o.get("interior_closed_loop", o["interior"]).iloc[0]).lower() == "true"
+            ax.plot(o[vcol], o[ecol], "*", ms=7.5, color=col, mec="black", mew=0.5, zorder=5,
+                    mfc=col if br else "white")  # fmt: skip
+    if eq:  # Eqs. (3)-(9) at the middle payload: one dashed curve
+        m = payloads[len(payloads) // 2]
+        c = sub[(sub["payload_kg"] == m) & (sub["model"] == "paper")].sort_values("speed_ms")
+        if len(c):
             x, y = c["speed_ms"].to_numpy(float), c["energy_wh"].to_numpy(float)
-            lo, hi = (
-                c["energy_param_lo_wh"].to_numpy(float),
-                c["energy_param_hi_wh"].to_numpy(float),
-            )
-            if np.isfinite(lo).any():
-                ax.fill_between(x, lo, hi, color=col, alpha=0.18 if model == "sim" else 0.08, lw=0)
-            xs, ys = _spline(x, y)
-            ax.plot(xs, ys, ls=ls, color=col, lw=1.2, label=f"{m:g} kg" if model == "sim" else None)
-            if model == "sim":
-                feas = c["feasible"].to_numpy().astype(bool)
-                ax.plot(x[feas], y[feas], "o", ms=2.6, color=col)
-                ax.plot(x[~feas], y[~feas], "o", ms=3.2, mfc="white", mec=col, mew=0.8)
-            o = t4[(t4["platform"] == platform) & (t4["payload_kg"] == m) & (t4["model"] == model)]
-            vcol, ecol = ("v_opt_closed_loop_ms", "e_min_closed_loop_wh")
-            if model != "sim" or vcol not in o:
-                vcol, ecol = "v_opt_ms", "e_min_wh"
-            if len(o) and np.isfinite(o[vcol].iloc[0]):
-                ax.plot(o[vcol], o[ecol], "*", ms=7 if model == "sim" else 5, color=col,
-                        mec="black" if model == "sim" else col, mew=0.4, zorder=5)  # fmt: skip
+            _curve(ax, x, y, ls="--", color="#333333", lw=1.0, label=f"Eqs. (3)-(9), {m:g} kg")
 
 
 def figure2(
-    ev: pd.DataFrame, t4: pd.DataFrame, stem: str | os.PathLike[str], dpi: int
+    ev: pd.DataFrame,
+    t4: pd.DataFrame,
+    stem: str | os.PathLike[str],
+    dpi: int,
+    envelope_airspeed_ms: float = float("nan"),
 ) -> list[Path]:
-    """Figure 2 (module docstring): one row per parameter set, one panel per platform; the
-    paper's Eqs. (3)-(9) (dashed) in the paper-set row; closed-loop speeds beyond the grid
-    included; the optimum (star) over every closed-loop speed."""
-    platforms = list(dict.fromkeys(ev["platform"]))
+    """Figure 2: mission energy against cruise speed, one row per platform, one column per
+    parameter set; every payload of the closed loop (shades of the platform's colour; hollow
+    dots: the real pack cannot complete it), never drawn across a failed run, with its optimum
+    (star; hollow: not bracketed by flown speeds); the paper's Eqs. (3)-(9) at the middle
+    payload (dashed, paper-geometry column); shaded: speeds whose airspeed lies beyond the
+    validated envelope (``envelope_airspeed_ms``)."""
+    present = set(ev["platform"])
+    platforms = [p for p in PLATFORM_ORDER if p in present] + sorted(present - set(PLATFORM_ORDER))
     sets = _sets(ev)
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(
-            len(sets), len(platforms), figsize=(2.45 * len(platforms) + 0.4, 2.7 * len(sets)),
+            len(platforms), len(sets), figsize=(3.4 * len(sets) + 0.3, 2.05 * len(platforms) + 0.5),
             squeeze=False,
         )  # fmt: skip
-        for row, ps in enumerate(sets):
-            e_ps, t_ps = _of_set(ev, ps), _of_set(t4, ps)
-            models = (("sim", "-"), ("paper", "--")) if ps == "paper" else (("sim", "-"),)
-            for ax, platform in zip(axes[row], platforms, strict=True):
-                _figure2_panel(ax, e_ps[e_ps["platform"] == platform], t_ps, platform, models)
+        for row, platform in enumerate(platforms):
+            for col, ps in enumerate(sets):
+                ax = axes[row][col]
+                e_ps = _of_set(ev, ps)
+                sub = e_ps[e_ps["platform"] == platform]
+                if sub.empty:
+                    ax.set_axis_off()
+                    continue
+                _figure2_panel(ax, sub, _of_set(t4, ps), platform, eq=ps == "paper")
                 ax.set_title(f"{PLATFORM_LABELS.get(platform, platform)}: {SET_LABELS[ps]}")
-                ax.set_xlabel("Cruise speed (m/s)")
                 _log_energy_axis(ax)
-                ax.legend(title="payload", loc="upper right", frameon=False, title_fontsize=7)
-            axes[row][0].set_ylabel("Mission energy (Wh)")
+                _shade_beyond(ax, envelope_airspeed_ms)
+                ax.legend(loc="upper right", frameon=False, fontsize=6.5, handlelength=1.6)
+                ax.set_xlabel("Cruise speed (m/s)")
+                if col == 0:
+                    ax.set_ylabel("Mission energy (Wh)")
         handles = [
-            plt.Line2D([], [], color="black", ls="-", label="closed loop (MuJoCo)"),
-            plt.Line2D([], [], color="black", ls="--", label="paper Eqs. (3)-(9)"),
-            plt.Line2D([], [], color="black", marker="o", ls="", mfc="white", ms=3.5,
-                       label="real battery runs out"),
-            plt.Line2D([], [], color="black", marker="*", ls="", ms=7, label="optimum"),
+            plt.Line2D([], [], color="#555555", ls="-", marker="o", ms=2.4,
+                       label="closed loop (MuJoCo)"),
+            plt.Line2D([], [], color="#333333", ls="--", label="Eqs. (3)-(9) as written"),
+            plt.Line2D([], [], color="#555555", marker="o", ls="", mfc="white", ms=3.5,
+                       label="real pack runs out"),
+            plt.Line2D([], [], color="#555555", marker="*", ls="", ms=7, mec="black",
+                       label="optimum (hollow: at the flown limit)"),
+            matplotlib.patches.Patch(color="#000000", alpha=0.06,
+                                     label="airspeed beyond the validated envelope"),
         ]  # fmt: skip
-        fig.legend(handles=handles, loc="lower center", ncol=4, frameon=False,
+        fig.legend(handles=handles, loc="lower center", ncol=3, frameon=False,
                    bbox_to_anchor=(0.5, 0.0))  # fmt: skip
-        fig.tight_layout(rect=(0.0, 0.05, 1.0, 1.0))
+        # two legend rows of ~0.2 in each below the panels, whatever the figure's height
+        fig.tight_layout(rect=(0.0, 0.5 / fig.get_figheight(), 1.0, 1.0))
         return save_figure(fig, stem, dpi)
 
 
@@ -205,13 +253,21 @@ def _scenario_style(sim: pd.DataFrame) -> tuple[str, dict, dict, dict]:
     return base, labels, colours, styles
 
 
+#: the scenarios of Figure 3 (at most five curves a panel; the others are in the tables)
+FIG3_SCENARIOS = ("baseline", "head_5", "tail_5", "cross_5", "cold_dry_head_5")
+
+
 def figure3(
     ev: pd.DataFrame, t3: pd.DataFrame, stem: str | os.PathLike[str], dpi: int
 ) -> list[Path]:
     """Figure 3: closed-loop energy change against the calm baseline (%) vs ground speed, per
-    platform (columns) and parameter set (rows); every named scenario; the baseline optimum as
-    a vertical line. Percent changes on a linear axis instead of nine curves on one log axis."""
+    platform (columns) and parameter set (rows); the scenarios of :data:`FIG3_SCENARIOS` (at
+    most five curves a panel), never drawn across a failed run; the baseline optimum as a
+    vertical line."""
     sim = ev[ev["model"] == "sim"]
+    shown = [s for s in FIG3_SCENARIOS if s in set(sim["scenario"])]
+    if len(shown) >= 2:
+        sim = sim[sim["scenario"].isin(shown)]
     platforms = list(dict.fromkeys(sim["platform"]))
     sets = _sets(sim)
     base, labels, colours, styles = _scenario_style(sim)
@@ -230,24 +286,25 @@ def figure3(
                     c = sub[sub["scenario"] == s].sort_values("speed_ms")
                     x = c["speed_ms"].to_numpy(float)
                     y = 100.0 * (c["energy_wh"].to_numpy(float) / b.reindex(x).to_numpy() - 1.0)
-                    xs, ys = _spline(x, y)
-                    ax.plot(xs, ys, ls=styles[s], color=colours[s], lw=1.5 if s == base else 1.1,
-                            label=labels[s])  # fmt: skip
+                    _curve(ax, x, y, ls=styles[s], color=colours[s],
+                           lw=1.5 if s == base else 1.1, label=labels[s])  # fmt: skip
                     feas = c["feasible"].to_numpy().astype(bool)
                     ax.plot(x[~feas], y[~feas], "o", ms=3, mfc="white", mec=colours[s], mew=0.7)
                 o = _of_set(t3, ps)
                 o = o[(o["platform"] == platform) & (o["scenario"] == base) & (o["model"] == "sim")]
                 if len(o) and np.isfinite(o["v_opt_ms"].iloc[0]):
                     ax.axvline(float(o["v_opt_ms"].iloc[0]), color="#777777", lw=0.7, ls=":")
-                ax.set_title(f"{PLATFORM_LABELS.get(platform, platform)} {m:g} kg, {ps} set")
+                name = PLATFORM_LABELS.get(platform, platform)
+                title = f"{name} {m:g} kg, {SET_LABELS.get(ps, ps)}"
+                ax.set_title(title, color=platform_colour(platform))
                 ax.set_xlabel("Cruise (ground) speed (m/s)")
             axes[row][0].set_ylabel("Energy change vs calm (%)")
         h, lab = axes[0][0].get_legend_handles_labels()
         rows = -(-len(lab) // 3)
         fig.legend(h, lab, loc="lower center", ncol=min(3, len(lab)), frameon=False,
                    bbox_to_anchor=(0.5, 0.0), handlelength=3.2)  # fmt: skip
-        fig.set_figheight(2.6 * len(sets) + 0.2 * rows)
-        fig.tight_layout(rect=(0.0, 0.05 * rows / len(sets), 1.0, 1.0))
+        fig.set_figheight(2.6 * len(sets) + 0.2 * rows + 0.3)
+        fig.tight_layout(rect=(0.0, (0.2 * rows + 0.3) / fig.get_figheight(), 1.0, 1.0))
         return save_figure(fig, stem, dpi)
 
 

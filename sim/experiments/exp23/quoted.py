@@ -66,11 +66,19 @@ def exp2_quotes(
     qs.add(
         "exp2.grid.max", max(grid), "m/s", 0, "highest grid speed (the paper's)", source="config"
     )
+    if "transfer" in cfg:
+        qs.add("exp2.transfer.reynolds_exponent", float(cfg["transfer"]["reynolds_exponent"]),
+               "", 1, "Reynolds exponent of the blade profile drag transfer",
+               source="config exp2.transfer")  # fmt: skip
+    if "speeds_beyond" in cfg:
+        b = cfg["speeds_beyond"]
+        qs.add("exp2.beyond.extend_fraction_pct", 100.0 * float(b["extend_fraction_of_max"]), "%",
+               0, "highest airspeed flown, share of the maximum level airspeed",
+               source="config exp2.speeds_beyond")  # fmt: skip
+        qs.add("exp2.beyond.fraction_pct", 100.0 * float(b["fraction_of_max"]), "%", 0,
+               "airspeed up to which every beyond-grid speed is flown",
+               source="config exp2.speeds_beyond")  # fmt: skip
     pv = paper_quotes["optimal_speed"]["values"]
-    qs.add("paper.v_lo", float(pv["v_lo_ms"]), "m/s", 0, "the paper's optimal range, low",
-           source="report/paper_quotes.yaml")  # fmt: skip
-    qs.add("paper.v_hi", float(pv["v_hi_ms"]), "m/s", 0, "the paper's optimal range, high",
-           source="report/paper_quotes.yaml")  # fmt: skip
     t4 = table4.assign(v_head=headline_speed(table4))
     sim = t4[t4["model"] == "sim"]
     for r in sim.to_dict("records"):
@@ -107,6 +115,8 @@ def exp2_quotes(
         qs.add(f"{key}.e", _f(r["e_min_wh"]), "Wh", 1, f"Eqs. (3)-(9) energy {key}",
                evidence="arithmetic")  # fmt: skip
     eqp = eq[eq["platform"].isin(PAPER_PLATFORMS)]
+    present = [p for p in PAPER_PLATFORMS if p in set(t4["platform"])]
+    qs.add_text("exp2.platforms", ",".join(present), "the paper's platforms flown")
     qs.add("exp2.eq.v_lo", eqp["v_head"].min(), "m/s", 1, "lowest Eqs. (3)-(9) optimum",
            evidence="arithmetic")  # fmt: skip
     qs.add("exp2.eq.v_hi", eqp["v_head"].max(), "m/s", 1, "highest Eqs. (3)-(9) optimum",
@@ -135,6 +145,8 @@ def exp3_quotes(
 ) -> QuoteSet:
     """Experiment 3's quoted numbers (module docstring)."""
     qs = QuoteSet("results/exp3/table3.csv")
+    present = [p for p in PAPER_PLATFORMS if p in set(table3["platform"])]
+    qs.add_text("exp3.platforms", ",".join(present), "the paper's platforms of Experiment 3")
     sim = table3[table3["model"] == "sim"]
     for r in sim.to_dict("records"):
         key = f"exp3.change.{r['parameter_set']}.{r['scenario']}.{r['platform']}"
@@ -172,6 +184,15 @@ def exp3_quotes(
         qs.add(key, _f(r["change_pct"]), "%", 1, f"Eqs. (3)-(9) penalty {key}",
                evidence="arithmetic")  # fmt: skip
     dsrc = "results/exp3/densities.csv"
+    with_paper = [str(r["scenario"]) for r in densities.to_dict("records")
+                  if r["scenario"] != "baseline" and _f(r.get("paper_change_pct")) == _f(
+                      r.get("paper_change_pct"))]  # fmt: skip
+    qs.add_text(
+        "exp3.density.scenarios",
+        ",".join(with_paper),
+        "scenarios whose density change the paper states",
+        source=dsrc,
+    )
     for r in densities.to_dict("records"):
         key = f"exp3.density.{r['scenario']}"
         qs.add(f"{key}.rho", _f(r["rho_kgm3"]), "kg/m³", 3, f"air density {key}", source=dsrc)
@@ -179,9 +200,6 @@ def exp3_quotes(
                evidence="arithmetic", source=dsrc)  # fmt: skip
         qs.add(f"{key}.paper", _f(r.get("paper_change_pct")), "%", 1,
                f"the paper's density change {key}", source=dsrc)  # fmt: skip
-    for k in ("headwind", "cold_dry"):
-        qs.add(f"paper.{k}.change_max", float(paper_quotes[k]["values"]["change_max_pct"]), "%", 0,
-               f"the paper's {k} claim (up to)", source="report/paper_quotes.yaml")  # fmt: skip
     return qs
 
 

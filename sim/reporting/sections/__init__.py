@@ -1,5 +1,3 @@
-"""Report sections, discovered automatically by :func:`sim.reporting.registry.discover_sections`.
-
-Each module defines ``SECTION`` (a :class:`~sim.reporting.registry.Section`) and its template lives
-in ``report/sections/``. See ``sim/reporting/README.md`` for how to add one.
-"""
+"""Report sections: one module per section of the report or of its supplement (each defines
+``SECTION``); modules starting with ``_`` are helpers. A section's ``build`` selects rows of its
+declared result files and registers its tables and figures; its partial holds the prose."""

@@ -1,7 +1,7 @@
-"""Methods section: how the telemetry becomes energies, phases, wind and QC flags.
+"""Methods: the data, the simulator, the calibration, the transfer and the evidence classes.
 
-Describes only what the pipeline implements (``sim.data``); every threshold is printed from the
-configuration the run used.
+Tables: the calibrated parameters (bounds, priors, fold fits, the all-flights fit with its SEs),
+the vehicles of Experiments 2-3 under both parameter sets, the validated envelope.
 """
 
 from __future__ import annotations
@@ -9,120 +9,163 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from sim.reporting.formatting import Column, integer, num, qty
-from sim.reporting.inputs import ReportInputError
-from sim.reporting.registry import BuildContext, Section, figure_inputs
+from sim.reporting.formatting import MISSING, Column, fixed, num
+from sim.reporting.registry import BuildContext, Section
+from sim.reporting.sections._shared import PAPER_PLATFORMS, SETS, fnum, range_cell, results_path
 
-WIND_KEYS = ("configured.convention", "configured.median_spread_ms", "best_discrete", "n_flights")
-
-#: Meaning of each configuration key of ``data.phases`` (sim/data/phases.py documents the method).
-PHASE_PARAMS: dict[str, str] = {
-    "airborne_power_w": "electrical power above which the vehicle is at flight thrust "
-    "(delimits the airborne window)",
-    "motors_on_power_w": "power above which, on the ground, the motors are spinning",
-    "min_airborne_s": "shortest power burst counted as a flight",
-    "cruise_speed_fraction": "cruise: ground speed at least this fraction of the programmed speed",
-    "cruise_reference_s": "cruise height = median height over this first / last part of cruise",
-    "altitude_tolerance_m": "take-off ends / landing starts within this height of cruise height",
-    "altitude_tolerance_fraction": "... or within this fraction of the cruise height, if smaller",
-    "min_leg_s": "shortest run at cruise speed counted as a straight leg",
+#: calibrated parameters: key -> (symbol, unit, decimals)
+PARAMS: dict[str, tuple[str, str, int]] = {
+    "rotor_factor": ("f_r", "", 3),
+    "rotor_drag_coefficient": ("c", "", 2),
+    "drag_area_m2": ("C_D A", "m²", 3),
+    "package_drag_area_m2": ("ΔC_D A", "m²", 4),
+    "avionics_power_w": ("P_av", "W", 1),
+    "interference": ("s", "", 2),
 }
-
-#: Meaning of each configuration key of ``data.qc`` (sim/data/qc.py lists the flags).
-QC_PARAMS: dict[str, str] = {
-    "max_sample_gap_s": "longer gap between samples → flag sample_gap",
-    "negative_current_tolerance_a": "current below minus this → flag negative_current",
-    "voltage_range_v": "voltage outside this range → flag voltage_out_of_range",
-    "max_voltage_step_v": "larger step between consecutive samples → flag voltage_jump",
-    "max_current_a": "larger current → flag current_out_of_range",
-    "max_gps_step_m": "longer horizontal GPS step between samples → flag gps_jump",
-    "mislogged_start_flights": "flights whose start time is known to be mis-logged → flag "
-    "start_time_mislogged",
-}
-
-
-def _unit(key: str) -> str:
-    for suffix, unit in (("_w", "W"), ("_s", "s"), ("_m", "m"), ("_a", "A"), ("_v", "V")):
-        if key.endswith(suffix):
-            return unit
-    return ""
-
-
-def _value(value: Any) -> str:
-    if isinstance(value, list | tuple):
-        if all(isinstance(v, int) for v in value):
-            return ", ".join(str(v) for v in value)
-        return "–".join(num(v, 1) for v in value)
-    if isinstance(value, bool):
-        return str(value)
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return num(value, 2).rstrip("0").rstrip(".") if value != int(value) else num(value, 1)
-    return str(value)
-
-
-def parameter_rows(cfg: Mapping[str, Any], docs: Mapping[str, str]) -> list[dict[str, str]]:
-    """One row per configuration key (value as configured, unit from its suffix, meaning)."""
-    return [
-        {"key": key, "value": _value(val), "unit": _unit(key), "meaning": docs.get(key, "")}
-        for key, val in cfg.items()
-    ]
+#: bounds key of each parameter in config exp1.fit.bounds (the rotor factor's come from the FM)
+BOUNDS_KEY = {"interference": {"advance_ratio": "induced_mu_slope", "wake": "wake_interference"}}
 
 
 def _inputs(config: Mapping[str, Any]) -> dict[str, str]:
-    results = config["paths"]["results"]
     return {
-        "wind": f"{results}/data/wind_convention.json",
-        **figure_inputs("wind_convention", f"{results}/data/wind_convention"),
+        "fits": results_path(config, "exp1/fit_parameters.csv"),
+        "variants": results_path(config, "exp1/physics_variants.csv"),
+        "envelope": results_path(config, "exp1/envelope.csv"),
+        "vehicles": results_path(config, "exp2/vehicles.csv"),
     }
 
 
-def build(ctx: BuildContext) -> dict[str, Any]:
-    """Parameter tables of the telemetry processing (from the configuration) and the evidence
-    for the anemometer convention (results/data/wind_convention.json and its figure)."""
-    try:
-        data_cfg = ctx.config["data"]
-        phases, qc, anem = data_cfg["phases"], data_cfg["qc"], data_cfg["anemometer"]
-    except KeyError as exc:
-        raise ReportInputError(f"configuration lacks data setting {exc.args[0]!r}") from exc
-    columns = [
-        Column("key", "Parameter", numeric=False, css_class="code"),
-        Column("value", "Value"),
-        Column("unit", "Unit", numeric=False),
-        Column("meaning", "Meaning", numeric=False),
+def _bounds(cfg: Mapping[str, Any], key: str, physics: str) -> str:
+    fit = cfg["fit"]
+    if key == "rotor_factor":
+        lo, hi = (float(x) for x in fit["figure_of_merit"])
+        return f"FM {num(lo, 2)}–{num(hi, 2)}"
+    bkey = BOUNDS_KEY.get(key, {}).get(physics, key)
+    b = fit["bounds"].get(bkey)
+    return range_cell(b[0], b[1], PARAMS[key][2]) if b else MISSING
+
+
+def _calibration_table(ctx: BuildContext) -> Any:
+    fits = ctx.csv("fits", ("fold", *PARAMS)).assign(fold=lambda d: d["fold"].astype(str))
+    fits = fits.set_index("fold")
+    variants = ctx.csv("variants", ("variant", *PARAMS))
+    cfg = ctx.config["exp1"]
+    physics = str(cfg["fit"]["physics"])
+    allf = variants[variants["variant"].astype(str) == physics].iloc[0]
+    priors = cfg["fit"].get("priors") or {}
+    rows = []
+    for key, (sym, unit, dec) in PARAMS.items():
+        se = fnum(allf.get(f"se_{key}"))
+        at_bound = key in str(allf.get("fit_at_bound", "")).split(";")
+        pr = priors.get(key)
+        rows.append({
+            "name": ctx.labels.name("parameter", key),
+            "symbol": sym,
+            "unit": unit,
+            "bounds": _bounds(cfg, key, physics),
+            "prior": f"{num(pr[0], dec)} ± {num(pr[1], dec)}" if pr else MISSING,
+            "folds": (fits.loc["mean", key], fits.loc["sd", key]),
+            "all": num(allf[key], dec) + (" (at bound)" if at_bound else ""),
+            "se": MISSING if at_bound else num(se, dec + 1),
+            "_dec": dec,
+        })  # fmt: skip
+
+    for r in rows:
+        d = r.pop("_dec")
+        r["folds"] = f"{num(r['folds'][0], d)} ± {num(r['folds'][1], d)}"
+    return ctx.table(
+        "tab:calibration",
+        [
+            Column("name", "Parameter", numeric=False),
+            Column("symbol", "Symbol", numeric=False),
+            Column("unit", "Unit", numeric=False),
+            Column("bounds", "Range", numeric=False),
+            Column("prior", "Prior", numeric=False),
+            Column("folds", "Training folds", group="Fitted", fmt=str),
+            Column("all", "All flights", group="Fitted", fmt=str),
+            Column("se", "SE", group="Fitted", fmt=str),
+        ],
+        rows,
+        css_class="small",
+        source="results/exp1/fit_parameters.csv, physics_variants.csv; config exp1.fit",
+    )
+
+
+def _vehicle_table(ctx: BuildContext) -> Any:
+    veh = ctx.csv("vehicles", ("platform", "parameter_set", "payload_kg", "v_max_ms"))
+    rows = []
+    for p in (*PAPER_PLATFORMS, *sorted(set(veh["platform"]) - set(PAPER_PLATFORMS))):
+        for ps in SETS:
+            g = veh[(veh["platform"] == p) & (veh["parameter_set"] == ps)]
+            if g.empty:
+                continue
+            first = g.iloc[0]
+            rows.append({
+                "platform": ctx.labels.name("platform", p),
+                "set": ctx.labels.short("parameter_set", ps),
+                "mass": first["mass_kg"],
+                "payloads": range_cell(g["payload_kg"].min(), g["payload_kg"].max(), 2),
+                "dl": range_cell(g["disc_loading_n_m2"].min(), g["disc_loading_n_m2"].max(), 0),
+                "cda": first["drag_area_m2"],
+                "fm": range_cell(g["figure_of_merit"].min(), g["figure_of_merit"].max(), 2),
+                "c": first["rotor_drag_coefficient"],
+                "vmax": range_cell(g["v_max_ms"].min(), g["v_max_ms"].max(), 1),
+            })  # fmt: skip
+    return ctx.table(
+        "tab:vehicles",
+        [
+            Column("platform", "Platform", numeric=False),
+            Column("set", "Parameter set", numeric=False),
+            Column("mass", "Mass", "kg", fixed(2)),
+            Column("payloads", "Payloads", "kg", fmt=str),
+            Column("dl", "Disc loading", "N/m²", fmt=str),
+            Column("cda", "Body C_D A", "m²", fixed(3)),
+            Column("fm", "Hover FM", fmt=str),
+            Column("c", "Rotor drag c", fmt=fixed(2)),
+            Column("vmax", "Max. level airspeed", "m/s", fmt=str),
+        ],
+        rows,
+        css_class="small",
+        source="results/exp2/vehicles.csv",
+    )
+
+
+def _envelope_table(ctx: BuildContext) -> Any:
+    env = ctx.csv("envelope", ("quantity", "min", "max", "n", "description"))
+    decimals = {"airspeed_ms": 1, "advance_ratio": 3, "disc_loading_n_m2": 0,
+                "hover_thrust_share": 2, "payload_fraction": 3, "wind_ms": 1}  # fmt: skip
+    rows = [
+        {
+            "quantity": ctx.labels.name("quantity", r["quantity"]),
+            "unit": ctx.labels.entry("quantity", r["quantity"]).get("unit", ""),
+            "range": range_cell(r["min"], r["max"], decimals.get(r["quantity"], 3)),
+            "over": r["description"],
+            "n": r["n"],
+        }
+        for r in env.to_dict("records")
     ]
-    phase_table = ctx.table(
-        "tab:phase-params",
-        "Thresholds of the flight-phase segmentation (configuration data.phases).",
-        columns,
-        parameter_rows(phases, PHASE_PARAMS),
+    return ctx.table(
+        "tab:envelope",
+        [
+            Column("quantity", "Quantity", numeric=False),
+            Column("unit", "Unit", numeric=False),
+            Column("range", "Range", fmt=str),
+            Column("over", "Over", numeric=False),
+            Column("n", "n", fmt=lambda v: num(v, 0)),
+        ],
+        rows,
+        css_class="small",
+        source="results/exp1/envelope.csv",
     )
-    qc_params_table = ctx.table(
-        "tab:qc-params",
-        "Thresholds of the quality-control checks (configuration data.qc).",
-        columns,
-        parameter_rows(qc, QC_PARAMS),
-    )
-    wind = ctx.json("wind", WIND_KEYS)
-    wind_fig = ctx.figure(
-        "fig:wind-convention",
-        "wind_convention",
-        "Choice of the anemometer angle convention: spread of the ambient wind recovered on the "
-        f"straight legs of each of {integer(wind['n_flights'])} route flights, (a) for "
-        f"{integer(len(wind.get('discrete') or {}))} discrete conventions (frame/sense/offset; "
-        "boxes: quartiles and median, whiskers: 1.5 times the interquartile range, outliers not "
-        "drawn), (b) median and mean spread against the angle offset of the world/cw family "
-        "(dotted line: the configured offset). "
-        f"The configured convention, {wind['configured']['convention']}, gives a median spread "
-        f"of {qty(wind['configured']['median_spread_ms'], 'm/s', 2)}.",
-    )
+
+
+def build(ctx: BuildContext) -> dict[str, Any]:
+    """The Methods' three tables."""
     return {
-        "phase_table": phase_table,
-        "qc_params_table": qc_params_table,
-        "anemometer": anem,
-        "wind": wind,
-        "wind_fig": wind_fig,
+        "calibration_table": _calibration_table(ctx),
+        "vehicle_table": _vehicle_table(ctx),
+        "envelope_table": _envelope_table(ctx),
+        "fit_cfg": ctx.config["exp1"]["fit"],
     }
 
 
@@ -130,7 +173,7 @@ SECTION = Section(
     key="methods",
     title="Methods",
     order=20,
-    template="sections/methods.html.j2",
+    template="main/methods.html.j2",
     build=build,
     inputs=_inputs,
 )

@@ -1,4 +1,4 @@
-"""References section: the entries of report/bibliography.yaml cited by the sections before it."""
+"""The reference lists of the report and of the supplement (entries: report/bibliography.yaml)."""
 
 from __future__ import annotations
 
@@ -7,16 +7,13 @@ from typing import Any
 from sim.reporting.registry import BuildContext, Section
 
 
-def build(ctx: BuildContext) -> dict[str, Any]:
-    """No inputs: the list is assembled while the earlier sections render."""
+def _nothing(ctx: BuildContext) -> dict[str, Any]:
     return {}
 
 
-SECTION = Section(
-    key="references",
-    title="References",
-    order=99,
-    template="sections/references.html.j2",
-    build=build,
-    numbered=False,
-)
+SECTIONS = [
+    Section(key="references", title="References", order=99, template="references.html.j2",
+            build=_nothing, numbered=False),
+    Section(key="s_references", title="References", order=99, template="references.html.j2",
+            build=_nothing, numbered=False, document="supplement"),
+]  # fmt: skip

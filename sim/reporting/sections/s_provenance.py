@@ -1,4 +1,5 @@
-"""Provenance section: code version, dataset checksums, seeds, timing, machine, software, config."""
+"""Supplement: provenance — code version, content hashes, dataset checksums, seeds, timing,
+machine, software and the resolved configuration."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from typing import Any
 from sim.reporting.formatting import Column, fixed, integer
 from sim.reporting.provenance import collect_provenance
 from sim.reporting.registry import BuildContext, Section, report_inputs
+from sim.reporting.render import quoted_paths
 
 MAX_LISTED_CHANGES = 15  # modified files listed by name; the rest are counted
 HASH_SHOWN = 12  # leading hex digits of a hash shown in a table cell; the full value is noted
@@ -26,12 +28,10 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         config=ctx.config,
         manifest=ctx.path("manifest"),
         benchmark_dir=ctx.root / ctx.config["paths"]["logs"] / "benchmarks",
-        inputs=report_inputs(ctx.config),
+        inputs={**report_inputs(ctx.config), **quoted_paths(ctx.config)},
     )
     content_table = ctx.table(
-        "tab:content-hashes",
-        "SHA-256 of every table and figure this report shows and of the dataset files "
-        f"(results/report/{CONTENT_FILE}, checkable with sha256sum -c).",
+        "tab:s-content-hashes",
         [
             Column("path", "File", numeric=False, fmt=breakable_path, css_class="path"),
             Column("kind", "Kind", numeric=False),
@@ -39,13 +39,13 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         ],
         prov["content"]["files"],
         css_class="small fullwidth",
+        source=f"results/report/{CONTENT_FILE}",
     )
     ctx.set_meta("git", prov["git"])
     ctx.set_meta("generated_utc", prov["generated_utc"].replace("T", " ").replace("+00:00", " UTC"))
     files = prov["dataset"]["files"]
     dataset_table = ctx.table(
-        "tab:dataset-files",
-        "Dataset files as installed by the download rule (from data/raw/MANIFEST.json).",
+        "tab:s-dataset-files",
         [
             Column("name", "File", numeric=False, css_class="code"),
             Column("size_mb", "Size", "MB", fixed(2)),
@@ -61,7 +61,6 @@ def build(ctx: BuildContext) -> dict[str, Any]:
             }
             for f in files
         ],
-        notes="Hashes are shortened in the table; the full values:",
         mono_notes=[
             f"{f['name']} {algo}: {f[key]}"
             for f in files
@@ -75,12 +74,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
     per_rule = _per_rule(prov["benchmarks"])
     if per_rule:
         bench_table = ctx.table(
-            "tab:benchmarks",
-            "Wall time and peak resident memory per pipeline rule, from the Snakemake benchmark "
-            "files present when this report was rendered (a rule with wildcards runs as several "
-            "jobs: their wall times are summed and the longest is given). Each file records the "
-            "latest run of its job (the newest is given), which may predate this report; the "
-            "report rule itself is not listed.",
+            "tab:s-benchmarks",
             [
                 Column("rule", "Rule", numeric=False, css_class="code"),
                 Column("jobs", "Jobs", "", integer),
@@ -93,8 +87,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         )
     m = prov["machine"]
     machine_table = ctx.table(
-        "tab:machine",
-        "Machine that rendered this report.",
+        "tab:s-machine",
         [Column("key", "Property", numeric=False), Column("value", "Value", numeric=False)],
         [
             {"key": "CPU", "value": m["cpu_model"]},
@@ -107,8 +100,7 @@ def build(ctx: BuildContext) -> dict[str, Any]:
         ],
     )
     packages_table = ctx.table(
-        "tab:packages",
-        "Installed versions of the project's declared dependencies (importlib.metadata).",
+        "tab:s-packages",
         [
             Column("package", "Package", numeric=False),
             Column("version", "Installed", numeric=False),
@@ -165,10 +157,11 @@ def _per_rule(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 SECTION = Section(
-    key="provenance",
+    key="s_provenance",
     title="Provenance",
     order=90,
-    template="sections/provenance.html.j2",
+    template="supplement/provenance.html.j2",
     build=build,
     inputs=_inputs,
+    document="supplement",
 )
