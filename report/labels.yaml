@@ -145,3 +145,9 @@ symbol:
   floor: {name: condition-mean floor, definition: "each flight predicted by the mean energy of the other flights of its condition: the best any model of the programmed conditions can do"}
   true_mean: {name: true-mean estimate, definition: "the floor with the noise of the mean of the other flights removed"}
   bracketed: {name: bracketed optimum, definition: "an optimum with completed flown speeds on both sides; otherwise at the flown limit"}
+
+# The published measurements of the external held-out check (workflow/resources/external).
+external:
+  difranco2016_authorfit: {name: "Di Franco & Buttazzo 2016, authors' fit"}
+  difranco2016_digitised: {name: "Di Franco & Buttazzo 2016, digitised points"}
+  chang2016_digitised: {name: "Chang et al. 2016, current (digitised)"}

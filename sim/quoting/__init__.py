@@ -90,6 +90,9 @@ class QuoteSet:
                 raise ValueError(f"quoted key {q.key!r} added twice")
             self._items[q.key] = q
 
+    def __iter__(self):
+        return iter(list(self._items.values()))
+
     def __len__(self) -> int:
         return len(self._items)
 

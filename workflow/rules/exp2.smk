@@ -150,6 +150,8 @@ rule exp2_quoted:
         table4=rules.exp2_aggregate.output.table4,
         vehicles=rules.exp2_aggregate.output.vehicles,
         quotes="report/paper_quotes.yaml",
+        # the external held-out check (rule exp2_external, workflow/rules/external.smk)
+        external=f"{EXP2}/external_summary.csv",
     output:
         quoted=f"{EXP2}/quoted.csv",
     params:

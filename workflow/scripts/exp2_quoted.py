@@ -5,7 +5,7 @@ import sys
 
 import pandas as pd
 
-from sim.experiments.exp23.quoted import exp2_quotes
+from sim.experiments.exp23.quoted import exp2_quotes, external_quotes
 from sim.io import log_to_file
 from sim.yamlio import read_yaml
 
@@ -19,6 +19,8 @@ def main(smk) -> None:
         smk.params.cfg,
         read_yaml(smk.input.quotes, "paper quotes"),
     )
+    if smk.input.get("external"):
+        qs.extend(external_quotes(pd.read_csv(smk.input.external)))
     qs.write(smk.output.quoted)
 
 

@@ -208,3 +208,63 @@ def finite_range(values: Sequence[float]) -> tuple[float, float]:
     a = np.asarray(values, dtype=float)
     a = a[np.isfinite(a)]
     return (float(a.min()), float(a.max())) if a.size else (math.nan, math.nan)
+
+
+#: mass bases of the external check, in the report's order
+_MASS_BASES = ("platform file", "hover matched")
+
+
+def external_quotes(summary: pd.DataFrame) -> QuoteSet:
+    """The external held-out check's quoted numbers (``exp2.external.*``): per source, the
+    paper set and the primary realistic set, at the platform file's mass and at the
+    hover-matched mass: the model's and the data's ratio at the top speed, the RMS ratio
+    difference above the envelope's speed, the speed of least energy per metre."""
+    qs = QuoteSet("results/exp2/external_summary.csv")
+    sel = summary[(summary["parameter_set"] == "paper") | summary["primary"].map(
+        lambda x: str(x).lower() == "true")]  # fmt: skip
+    for r in sel.to_dict("records"):
+        if r["mass_basis"] not in _MASS_BASES:
+            continue
+        basis = str(r["mass_basis"]).replace(" ", "_")
+        key = f"exp2.external.{r['source']}.{r['parameter_set']}.{basis}"
+        qs.add(f"{key}.mass", _f(r["mass_kg"]), "kg", 2, f"mass of {key}")
+        qs.add(f"{key}.ratio_model_top", _f(r["ratio_model_top"]), "", 2,
+               f"model P(V_top)/P(ref) {key}", evidence="extrapolated")  # fmt: skip
+        qs.add(f"{key}.ratio_data_top", _f(r["ratio_data_top"]), "", 2,
+               f"data P(V_top)/P(ref) {key}", evidence="data")  # fmt: skip
+        qs.add(f"{key}.rms_above", _f(r["rms_diff_above"]), "", 2,
+               f"RMS ratio difference above {r['above_ms']} m/s {key}")  # fmt: skip
+        qs.add(
+            f"{key}.v_per_m_model",
+            _f(r["v_opt_per_m_model_ms"]),
+            "m/s",
+            1,
+            f"model speed of least cruise energy per metre {key}",
+            evidence="extrapolated",
+        )
+        qs.add(
+            f"{key}.v_per_m_data",
+            _f(r["v_opt_per_m_data_ms"]),
+            "m/s",
+            1,
+            f"data speed of least cruise energy per metre {key}",
+            evidence="data",
+        )
+        qs.add(f"{key}.top_speed", _f(r["top_speed_ms"]), "m/s", 0, f"top data speed {key}")
+        qs.add(
+            f"{key}.mu_top",
+            _f(r["advance_ratio_top"]),
+            "",
+            2,
+            f"model advance ratio at the top speed {key}",
+            evidence="extrapolated",
+        )
+    if len(summary):
+        qs.add(
+            "exp2.external.above_ms",
+            _f(summary["above_ms"].iloc[0]),
+            "m/s",
+            0,
+            "speed above which the high-speed metrics are taken",
+        )
+    return qs
