@@ -36,4 +36,6 @@ dependencies:
       # flight-log adapters (sim/logs), installed from PyPI like the project
       - pyulog>=1.3,<1.4
       - pymavlink>=2.4.50,<2.5
+      # the route geodesics (sim/planner/routes.py); pure Python, taken from PyPI like the above
+      - geographiclib>=2.1,<3
       - -e ..

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from sim.flight.mission import Mission
@@ -24,9 +25,10 @@ from sim.planner.base import (
     PlannerError,
 )
 from sim.planner.checks import check_altitude, check_payload, check_reserve, check_speed
+from sim.planner.evidence import classify_flight, classify_many, worst_airspeed_ms
 from sim.planner.platforms import ResolvedPlatform, resolve_platform, with_payload_drag
 from sim.planner.results import Endurance, Estimate, Range, Trace
-from sim.planner.routes import Route, build_mission, flight_heights, load_route
+from sim.planner.routes import Route, build_mission, flight_heights, heading_unit, load_route
 from sim.planner.weather import WindProfile, load_wind_file
 from sim.vehicle.spec import PlatformSpec
 
@@ -146,6 +148,16 @@ def request(
                    float(speed_ms), alt, dist, tuple(units))  # fmt: skip
 
 
+def evidence_of(reqs: Sequence[Request]) -> list[tuple[str, str]]:
+    """The evidence class of each request's mission (:mod:`sim.planner.evidence`): its worst
+    leg airspeed and wind at its cruise height; one array call per platform."""
+    worst = [worst_airspeed_ms(r.speed_ms, r.units, r.env, r.wind) for r in reqs]
+    return classify_many(
+        [r.rp for r in reqs], [r.payload_kg for r in reqs], [w[0] for w in worst],
+        [w[1] for w in worst], [r.env.density(r.altitude_m) for r in reqs],
+    )  # fmt: skip
+
+
 def make_estimate(
     req: Request,
     model: str,
@@ -155,9 +167,11 @@ def make_estimate(
     peak_current_a: float,
     failure: str | None,
     trace: Trace | None,
+    evidence: tuple[str, str] | None = None,
 ) -> Estimate:
     """The :class:`Estimate` of ``req`` from a model's flight (``failure``: why it did not
-    complete, or None)."""
+    complete, or None); ``evidence``: its :func:`evidence_of` if computed already (many at
+    once), else it is computed here."""
     if failure is not None:
         reason = f"mission failed: {failure}"
     elif not soc_landing >= req.reserve:
@@ -168,6 +182,7 @@ def make_estimate(
     else:
         reason = "ok"
     rp = req.rp
+    evidence, detail = evidence if evidence is not None else evidence_of([req])[0]
     return Estimate(
         platform=req.spec.name,
         parameter_source=rp.parameter_source,
@@ -189,6 +204,8 @@ def make_estimate(
         model=model,
         payload_drag_area_m2=rp.payload_drag_area_m2,
         payload_drag_source=rp.payload_drag_source,
+        evidence=evidence,
+        evidence_detail=detail,
         trace=trace,
     )
 
@@ -204,8 +221,13 @@ def make_endurance(
     to_cutoff_s: float,
     energy_wh: float,
     reached: bool,
+    env: Environment,
+    wind: WindProfile | None,
 ) -> Endurance:
-    """The :class:`Endurance` of a model's hover to the reserve (its mean power derived)."""
+    """The :class:`Endurance` of a model's hover to the reserve (its mean power derived) in
+    the weather ``env`` / ``wind``."""
+    air, w = worst_airspeed_ms(0.0, (), env, wind)
+    evidence, detail = classify_flight(rp, payload_kg, air, w, env.density(altitude_m))
     return Endurance(
         platform=spec.name,
         parameter_source=rp.parameter_source,
@@ -220,6 +242,8 @@ def make_endurance(
         model=model,
         payload_drag_area_m2=rp.payload_drag_area_m2,
         payload_drag_source=rp.payload_drag_source,
+        evidence=evidence,
+        evidence_detail=detail,
     )
 
 
@@ -237,8 +261,12 @@ def make_range(
     flight_time_s: float,
     energy_wh: float,
     reached: bool,
+    env: Environment,
+    wind: WindProfile | None,
 ) -> Range:
-    """The :class:`Range` of a model's straight flight to the reserve."""
+    """The :class:`Range` of a model's straight flight to the reserve in ``env`` / ``wind``."""
+    air, w = worst_airspeed_ms(speed_ms, (heading_unit(heading_deg),), env, wind)
+    evidence, detail = classify_flight(rp, payload_kg, air, w, env.density(altitude_m))
     return Range(
         platform=spec.name,
         parameter_source=rp.parameter_source,
@@ -255,4 +283,6 @@ def make_range(
         model=model,
         payload_drag_area_m2=rp.payload_drag_area_m2,
         payload_drag_source=rp.payload_drag_source,
+        evidence=evidence,
+        evidence_detail=detail,
     )
