@@ -49,7 +49,6 @@ from sim.reporting.registry import (
     report_inputs,
 )
 from sim.reporting.render import render_report
-from sim.reporting.sections import methods as methods_section
 
 REPO = Path(__file__).resolve().parents[1]
 FIXTURE = REPO / "tests" / "fixtures" / "report"
@@ -128,18 +127,21 @@ def _test_section() -> Section:
     )
 
 
-def _declared_figures() -> list[str]:
-    """Stems of every figure the registered sections declare (from their ``*.svg`` inputs)."""
+def _declared_figures(document: str | None = None) -> list[str]:
+    """Stems of every figure the registered sections (of ``document``) declare (``*.svg``)."""
     stems = []
     for section in discover_sections():
+        if document is not None and section.document != document:
+            continue
         for name, path in section.input_paths(CONFIG).items():
             if name.endswith(".svg"):
                 stems.append(path.removesuffix(".svg"))
     return stems
 
 
-def _n_figures() -> int:
-    return 1 + len(_declared_figures())
+def _n_figures(document: str = "main") -> int:
+    """Figures of a document (the main one holds the test section's too)."""
+    return (1 if document == "main" else 0) + len(_declared_figures(document))
 
 
 def make_tree(root: Path) -> tuple[Path, list[Section]]:
@@ -206,50 +208,53 @@ def _squash(text: str) -> str:
 
 def test_outputs_written(rendered: dict[str, Any]) -> None:
     res = rendered["result"]
-    assert res.html.stat().st_size > 10_000
-    assert res.pdf is not None and res.pdf.read_bytes().startswith(b"%PDF")
-    assert res.sections == [s.key for s in sorted(rendered["sections"], key=lambda s: s.order)]
-    assert res.n_figures == _n_figures()
+    assert res.html.stat().st_size > 10_000 and res.supplement_html.stat().st_size > 10_000
+    for pdf in (res.pdf, res.supplement_pdf):
+        assert pdf is not None and pdf.read_bytes().startswith(b"%PDF")
+    assert res.sections == [s.key for s in rendered["sections"]]
+    assert res.n_figures == _n_figures("main") + _n_figures("supplement")
     assert not list(res.html.parent.glob("*.tmp"))
 
 
+def test_main_report_at_most_20_pages(rendered: dict[str, Any]) -> None:
+    _, n_pages, _ = _pdf_text(rendered["result"].pdf)
+    assert n_pages <= 20
+
+
 def test_pdf_sections_and_page_geometry(rendered: dict[str, Any]) -> None:
-    text, n_pages, size = _pdf_text(rendered["result"].pdf)
-    assert n_pages >= 2
-    assert size == pytest.approx(A4_PT, abs=0.5)
-    for title in SECTION_TITLES:
-        assert re.search(rf"^(\d+\s+)?{title}\s*$", text, re.MULTILINE), f"no heading {title!r}"
-    assert f"Page 1 of {n_pages}" in text
+    for pdf, titles in ((rendered["result"].pdf, SECTION_TITLES),
+                        (rendered["result"].supplement_pdf, SUPPLEMENT_TITLES)):  # fmt: skip
+        text, n_pages, size = _pdf_text(pdf)
+        assert n_pages >= 2
+        assert size == pytest.approx(A4_PT, abs=0.5)
+        for title in titles:
+            assert re.search(rf"^(\d+\s+)?{re.escape(title)}\s*$", text, re.MULTILINE), title
+        assert f"Page 1 of {n_pages}" in text
 
 
 def test_pdf_contains_table_values_from_inputs(rendered: dict[str, Any]) -> None:
-    text, _, _ = _pdf_text(rendered["result"].pdf)
+    text, _, _ = _pdf_text(rendered["result"].supplement_pdf)
     flat = _squash(text)
-    summary = pd.read_csv(FIXTURE / "data" / "processed" / "flight_summary.csv")
-    route = summary[summary["kind"] == "route"]
-    main = route[route["route"] == route["route"].value_counts().idxmax()]
-    assert 0 < len(main) < len(route)  # the fixture has a second route, left out of the table
+    kinds = pd.read_csv(FIXTURE / "results" / "data" / "flight_kinds.csv")
+    for r in kinds.itertuples():
+        assert re.search(rf"^{r.kind}\s+{r.flights}\b", text, re.I | re.M), r.kind
+    groups = pd.read_csv(FIXTURE / "results" / "data" / "energy_groups.csv")
     cell = f.mean_sd(1)
-    for (payload, speed), g in main.groupby(["payload_g", "speed_ms"]):
-        texts = []
-        for alt in sorted(main["altitude_m"].unique()):
-            e = g.loc[g["altitude_m"] == alt, "energy_wh"]
-            sd = e.std(ddof=1) if len(e) > 1 else float("nan")
-            texts += [cell((e.mean() if len(e) else float("nan"), sd)), f.integer(len(e))]
-        row = " ".join([f.num(payload, 0), f.num(speed, 0), *texts])
-        assert row in text, f"group row {row!r} not in the PDF"
-    for kind, n in summary["kind"].value_counts().items():
-        assert re.search(rf"^{kind}\s+{n}\b", text, re.I | re.M), kind
+    for r in groups.head(5).itertuples():
+        row = " ".join([f.num(r.payload_g, 0), f.num(r.speed_ms, 0), f.num(r.altitude_m, 0),
+                        f.integer(r.n), cell((r.energy_mean_wh, r.energy_sd_wh))])  # fmt: skip
+        assert row in text, f"group row {row!r} not in the supplement"
     manifest = json.loads((FIXTURE / "data" / "raw" / "MANIFEST.json").read_text())
     for entry in manifest["files"].values():
         assert entry["sha256"] in flat and entry["md5"] in flat
-    # the test section: a negative number with a true minus sign, and its abstract sentence
-    assert "−6.50" in text and "12.35" in text
-    assert "The test value is 12.35" in " ".join(text.split())
-    # the benchmark TSV and the configuration thresholds
+    main, _, _ = _pdf_text(rendered["result"].pdf)
+    # the test section: a negative number with a true minus sign, and a quoted number
+    assert "−6.50" in main and "12.35" in main
+    n = pd.read_csv(FIXTURE / "results" / "data" / "quoted.csv").set_index("key")
+    assert f"the test value is {int(n.loc['data.n.flights', 'value'])}" in " ".join(main.split())
+    # the benchmark TSV; the report's own (previous) benchmark is not listed
     assert "61.2" in text or "61.3" in text
-    assert "999.5" not in text  # the report's own (previous) benchmark is not listed
-    assert f.num(CONFIG["data"]["phases"]["airborne_power_w"], 1) in text
+    assert "999.5" not in text
 
 
 def test_html_is_self_contained_with_svg(rendered: dict[str, Any]) -> None:
@@ -257,7 +262,7 @@ def test_html_is_self_contained_with_svg(rendered: dict[str, Any]) -> None:
     assert "data:image/svg+xml;base64," in html
     main = html.split("<main>")[1]
     assert "file://" not in html and not re.search(r'(src|href)="[^"]*\.png', main)
-    assert html.count("<figure") == _n_figures()
+    assert html.count("<figure") == _n_figures("main")
     assert "Figure 1." in html and "Table 1." in html
     svg = base64.b64decode(html.split("data:image/svg+xml;base64,")[1].split('"')[0])
     assert svg.lstrip().startswith(b"<?xml") or b"<svg" in svg[:500]
@@ -356,7 +361,7 @@ def test_html_in_headless_chromium(rendered: dict[str, Any], tmp_path: Path) -> 
             problems.append(params["entry"])
     assert not problems, f"console errors: {problems}"
     images = json.loads(images)
-    assert len(images) == _n_figures()
+    assert len(images) == _n_figures("main")
     assert all(i["ok"] for i in images), f"images not loaded: {images}"
     png = tmp_path / "screenshot.png"
     png.write_bytes(base64.b64decode(shot))
@@ -416,23 +421,24 @@ def _render(root: Path, templates: Path, sections: list[Section], pdf: bool = Fa
 
 def test_missing_inputs_are_all_named(tree: tuple[Path, Path, list[Section]]) -> None:
     root, templates, sections = tree
-    summary = root / "data" / "processed" / "flight_summary.csv"
+    kinds = root / "results" / "data" / "flight_kinds.csv"
     manifest = root / "data" / "raw" / "MANIFEST.json"
-    summary.unlink()
+    kinds.unlink()
     manifest.unlink()
     with pytest.raises(ReportInputError) as err:
         _render(root, templates, sections)
-    assert str(summary) in str(err.value) and str(manifest) in str(err.value)
+    assert str(kinds) in str(err.value) and str(manifest) in str(err.value)
     assert not (root / "out" / "r.html").exists()
 
 
 @pytest.mark.parametrize(
     ("relpath", "content", "needle"),
     [
-        ("data/processed/flight_summary.csv", "", "empty"),
-        ("data/processed/flight_summary.csv", "flight,route\n1,R1\n", "energy_wh"),
+        ("results/data/flight_kinds.csv", "", "empty"),
+        ("results/data/flight_kinds.csv", "kind,routes\nroute,R1\n", "flights"),
         ("data/raw/MANIFEST.json", "{not json", "cannot parse JSON"),
         ("data/raw/MANIFEST.json", '{"source": "mirror"}', "files"),
+        ("results/exp1/quoted.csv", "key,value\nexp1.x,1\n", "decimals"),
         ("results/test/plot.svg", "<html></html>", "not an SVG"),
         ("results/test/plot.png", "not a png at all", "not a PNG"),
     ],
@@ -464,14 +470,14 @@ def test_undeclared_input_is_refused(tree: tuple[Path, Path, list[Section]]) -> 
         ctx.csv("not_declared")
         return {}
 
-    bad = Section("zz_bad", "Bad", 96, "sections/references.html.j2", build=sneaky)
+    bad = Section("zz_bad", "Bad", 96, "references.html.j2", build=sneaky)
     with pytest.raises(RegistryError, match="undeclared input 'not_declared'"):
         _render(root, templates, [*sections, bad])
 
 
 def test_unknown_reference_raises(tree: tuple[Path, Path, list[Section]]) -> None:
     root, templates, sections = tree
-    (templates / "sections" / "zz_test.html.j2").write_text('{{ ref("fig:nope") }}')
+    (templates / "main" / "zz_test.html.j2").write_text('{{ ref("fig:nope") }}')
     with pytest.raises(RegistryError, match="fig:nope"):
         _render(root, templates, sections)
 
@@ -482,16 +488,19 @@ def test_unknown_reference_raises(tree: tuple[Path, Path, list[Section]]) -> Non
 
 def test_registry_is_consistent() -> None:
     sections = discover_sections()
-    keys = [s.key for s in sections]
-    assert keys[:2] == ["data", "methods"] and keys[-2:] == ["provenance", "references"]
-    orders = [s.order for s in sections]
-    assert orders == sorted(orders)
+    main = [s.key for s in sections if s.document == "main"]
+    supp = [s.key for s in sections if s.document == "supplement"]
+    assert main[0] == "introduction" and main[-1] == "references"
+    assert supp[0] == "s_data" and supp[-2:] == ["s_provenance", "s_references"]
+    for doc in ("main", "supplement"):
+        orders = [s.order for s in sections if s.document == doc]
+        assert orders == sorted(orders)
     for s in sections:
         assert (REPO / "report" / s.template).is_file(), s.template
     inputs = report_inputs(CONFIG)
     assert all(k.isidentifier() for k in inputs), "Snakemake keyword inputs must be identifiers"
-    assert inputs["data__summary"] == "data/processed/flight_summary.csv"
-    assert inputs["provenance__manifest"] == "data/raw/MANIFEST.json"
+    assert inputs["s_data__kinds"] == "results/data/flight_kinds.csv"
+    assert inputs["s_provenance__manifest"] == "data/raw/MANIFEST.json"
 
 
 def test_duplicate_sections_are_refused(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -500,24 +509,20 @@ def test_duplicate_sections_are_refused(tmp_path: Path, monkeypatch: pytest.Monk
     (pkg / "__init__.py").write_text("")
     body = (
         "from sim.reporting.registry import Section\n"
-        "SECTION = Section('same', 'T', {order}, 't.html.j2', build=lambda ctx: {{}})\n"
+        "SECTION = Section({key!r}, 'T', {order}, 't.html.j2', build=lambda ctx: {{}})\n"
     )
-    (pkg / "a.py").write_text(body.format(order=1))
-    (pkg / "b.py").write_text(body.format(order=2))
+    (pkg / "a.py").write_text(body.format(key="same", order=1))
+    (pkg / "b.py").write_text(body.format(key="same", order=2))
     monkeypatch.syspath_prepend(str(tmp_path))
     with pytest.raises(RegistryError, match="duplicate section key"):
         discover_sections("dupsections")
-    pkg2 = tmp_path / "reservedsections"
+    pkg2 = tmp_path / "orders"
     pkg2.mkdir()
     (pkg2 / "__init__.py").write_text("")
-    (pkg2 / "a.py").write_text(body.replace("'same'", "'exp2'").format(order=30))
-    with pytest.raises(RegistryError, match="reserved for 'exp1_validation'"):
-        discover_sections("reservedsections")
-
-
-def test_methods_documents_every_configured_threshold() -> None:
-    assert set(CONFIG["data"]["phases"]) == set(methods_section.PHASE_PARAMS)
-    assert set(CONFIG["data"]["qc"]) == set(methods_section.QC_PARAMS)
+    (pkg2 / "a.py").write_text(body.format(key="a", order=30))
+    (pkg2 / "b.py").write_text(body.format(key="b", order=30))
+    with pytest.raises(RegistryError, match="duplicate section order"):
+        discover_sections("orders")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -661,9 +666,9 @@ def test_mean_sd_and_spanning_headers() -> None:
 
 def test_figures_out_of_document_order_are_refused(tree: tuple[Path, Path, list[Section]]) -> None:
     root, templates, sections = tree
-    (templates / "sections" / "zz_test.html.j2").write_text(
-        '{% import "macros.html.j2" as m %}{{ m.figure(fig, medium) }}{{ m.table(table) }}'
-        "{{ m.figure(fig, medium) }}"
+    (templates / "main" / "zz_test.html.j2").write_text(
+        '{% import "macros.html.j2" as m %}{{ m.figure(fig, medium, "c") }}'
+        '{{ m.table(table, "c") }}{{ m.figure(fig, medium, "c") }}'
     )
     with pytest.raises(RegistryError, match="once each, in the order"):
         _render(root, templates, sections)
@@ -704,6 +709,7 @@ def test_report_rule_renders_and_benchmarks(rule_tree: Path) -> None:
     out = rule_tree / CONFIG["paths"]["results"] / "report"
     assert (out / "report.html").stat().st_size > 10_000
     assert (out / "report.pdf").read_bytes().startswith(b"%PDF")
+    assert (out / "supplement.pdf").read_bytes().startswith(b"%PDF")
     umask = os.umask(0)
     os.umask(umask)
     assert (out / "report.pdf").stat().st_mode & 0o777 == 0o666 & ~umask  # not mkstemp's 0600
@@ -714,18 +720,18 @@ def test_report_rule_renders_and_benchmarks(rule_tree: Path) -> None:
 
 
 def test_report_rule_fails_naming_a_broken_or_missing_input(rule_tree: Path) -> None:
-    floor = rule_tree / CONFIG["paths"]["results"] / "data" / "empirical_floor.json"
-    floor.write_text("")
+    kinds = rule_tree / CONFIG["paths"]["results"] / "data" / "flight_kinds.csv"
+    kinds.write_text("")
     res = _snakemake(rule_tree, "report")
     assert res.returncode != 0
     log = (rule_tree / CONFIG["paths"]["logs"] / "report.log").read_text()
-    assert f"JSON input is empty: {floor}" in log
+    assert f"CSV input is empty: {kinds}" in log
     assert not (rule_tree / CONFIG["paths"]["results"] / "report" / "report.html").exists()
-    floor.unlink()
+    kinds.unlink()
     res = _snakemake(rule_tree, "report")
     assert res.returncode != 0
     assert "MissingInputException" in res.stderr + res.stdout
-    assert "results/data/empirical_floor.json" in res.stderr + res.stdout
+    assert "results/data/flight_kinds.csv" in res.stderr + res.stdout
 
 
 def test_same_inputs_give_identical_outputs(

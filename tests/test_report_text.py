@@ -25,6 +25,7 @@ from sim.reporting.sections import _shared
 #: number-like tokens of prose allowed without a mark: names with digits and our/paper refs
 ALLOWED = re.compile(
     r"(Eqs?\.\s*\(\d+\)(–\(\d+\))?|\(M\d\)|Tables?\s*S?\d+|Figures?\s*S?\d+|"
+    r"Experiments?\s*\d(\s*(and|–)\s*\d)?|Matrice 100|"
     r"M100|H480|3DR|PX4|MIL-F-8785C|SE\(3\)|Re\b|\bS\d+\b|[A-Za-z]+\d+[A-Za-z]*|"
     r"\bsec\.\s*\d+(\.\d+)*|sha256|SHA-256|UTF-8)"
 )
@@ -89,7 +90,8 @@ def test_every_quoted_key_exists_in_a_result_file(report: dict[str, Any]) -> Non
         keys |= {line.split(",", 1)[0] for line in path.read_text().splitlines()[1:]}
     assert set(used) <= keys
     # and every quoted number in the HTML carries its key
-    marked = set(re.findall(r'<span class="q" data-q="([^"]+)"', report["main"]))
+    marked = {k for m in re.findall(r'<span class="q" data-q="([^"]+)"', report["main"])
+              for k in m.split()}  # fmt: skip
     assert marked <= keys and marked
 
 
