@@ -60,6 +60,32 @@ rule exp3_beyond:
         "../scripts/exp3_beyond.py"
 
 
+rule exp3_calibration_band:
+    input:
+        draws=rules.exp2_calibration_band.output.draws,
+        variants=rules.exp1_sensitivity.output.variants,
+        batches=expand(f"{EXP3_RES}/batches/{{batch}}.csv", batch=EXP3_BATCHES),
+        exp2_batches=expand(f"{EXP2_RES}/batches/{{batch}}.csv", batch=EXP3_FROM_EXP2),
+        beyond=expand(f"{EXP3_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+        exp2_beyond=expand(f"{EXP2_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+    output:
+        penalties=f"{EXP3_RES}/calibration_penalties.csv",
+    params:
+        cfg={k: v for k, v in EXP3_CFG.items() if k != "figures"},
+        exp2_cfg=batch_config(config["exp2"]),
+        transfer=config["exp2"]["transfer"],
+        reference=config["exp1"]["platform"],
+        variant=REALISTIC["variant"],
+    log:
+        f"{LOGS}/exp3/exp3_calibration_band.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp3_calibration_band.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp3_calibration_band.py"
+
+
 rule exp3_aggregate:
     input:
         batches=expand(f"{EXP3_RES}/batches/{{batch}}.csv", batch=EXP3_BATCHES),
@@ -69,6 +95,8 @@ rule exp3_aggregate:
         paper_values=PAPER_VALUES,
         envelope=rules.exp1_envelope.output.envelope,
         platforms=REALISTIC_FILES,
+        cal_draws=rules.exp2_calibration_band.output.draws,
+        cal_penalties=rules.exp3_calibration_band.output.penalties,
     output:
         points=f"{EXP3}/sim_points.csv",
         scenario_curves=f"{EXP3}/scenario_curves.csv",

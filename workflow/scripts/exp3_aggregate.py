@@ -38,7 +38,9 @@ def main(smk) -> None:
     )
     with open(smk.input.paper_values, encoding="utf-8") as fh:
         paper = yaml.safe_load(fh)
-    out = exp3_tables(sim, smk.params.cfg, paper)
+    draws = read_table(smk.input.cal_draws, "exp2_calibration_draws")
+    band = read_table(smk.input.cal_penalties, "exp3_calibration_penalties")
+    out = exp3_tables(sim, smk.params.cfg, paper, band, str(draws["cal_band_source"].iloc[0]))
     add_platform_dir(smk.params.realistic["dir"])
     envelope = Envelope.from_frame(pd.read_csv(smk.input.envelope))
     out = exp3_evidence(out, envelope, spec_resolver(smk.params.realistic["variant"]))

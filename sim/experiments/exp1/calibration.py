@@ -262,6 +262,11 @@ class FitResult:
     at_bound: tuple[str, ...]
     observations: pd.DataFrame
     info: dict[str, Any]
+    #: J^T J at the optimum (residuals in units of their scatter), fitted parameters only: the
+    #: covariance of the free parameters with some held fixed is the inverse of its sub-block
+    information: pd.DataFrame | None = None
+    #: (lower, upper) bound of every fitted parameter
+    bounds: dict[str, tuple[float, float]] | None = None
 
 
 def _bounds(spec: PlatformSpec, cfg: Mapping[str, Any], physics: str, mass_kg: float):
@@ -361,6 +366,7 @@ def fit_calibration(
             if k.any():
                 dt = (a["model_tilt"] - a["tilt"]).to_numpy()[k] / tilt_scale
                 scatter["tilt"] = float(np.sqrt(np.mean(dt**2)))
+    info_matrix = sol.jac.T @ sol.jac
     at_bound = tuple(k for k, v, a, b in zip(names, sol.x, lo, hi, strict=True)
                      if min(v - a, b - v) < 1e-3 * (b - a))  # fmt: skip
     se, corr = _uncertainty(sol.jac, [k in at_bound for k in names])
@@ -384,4 +390,6 @@ def fit_calibration(
         at_bound=at_bound,
         observations=obs,
         info=info,
+        information=pd.DataFrame(info_matrix, index=names, columns=names),
+        bounds={k: (float(a), float(b)) for k, a, b in zip(names, lo, hi, strict=True)},
     )

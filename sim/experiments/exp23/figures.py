@@ -2,10 +2,11 @@
 
 Figure 2: energy vs cruise speed, one row per parameter set, one panel per platform, every
 payload, closed loop (solid, circles; hollow = infeasible with the real battery) and the paper's
-Eqs. (3)-(9) (dashed, paper set), spline optimum marked (star), parameter-uncertainty band
-shaded. Figure 3: energy change against the calm baseline per platform and parameter set for
-every Experiment 3 scenario (closed loop). Wind plot: energy-optimal ground speed and the
-airspeed at the optimum vs along-track wind.
+Eqs. (3)-(9) (dashed, paper set), spline optimum marked (star), the uncertainty band shaded
+(paper set: the parameter Monte Carlo of assumed spreads; realistic set: the calibration's own
+uncertainty, ``energy_cal_lo/hi_wh``). Figure 3: energy change against the calm baseline per
+platform and parameter set for every Experiment 3 scenario (closed loop). Wind plot:
+energy-optimal ground speed and the airspeed at the optimum vs along-track wind.
 """
 
 from __future__ import annotations
@@ -157,6 +158,14 @@ def _figure2_panel(ax, sub: pd.DataFrame, t4: pd.DataFrame, platform: str, eq: b
     for m, col in zip(payloads, cols, strict=True):
         c = sub[(sub["payload_kg"] == m) & (sub["model"] == "sim")].sort_values("speed_ms")
         x, y = c["speed_ms"].to_numpy(float), c["energy_wh"].to_numpy(float)
+        # the band: the paper set's assumed spreads, the realistic set's calibration
+        lo, hi = (c.get(k, pd.Series(np.nan, index=c.index)).to_numpy(float)
+                  for k in ("energy_param_lo_wh", "energy_param_hi_wh"))  # fmt: skip
+        if not np.isfinite(lo).any() and "energy_cal_lo_wh" in c:
+            lo, hi = c["energy_cal_lo_wh"].to_numpy(float), c["energy_cal_hi_wh"].to_numpy(float)
+        ok = np.isfinite(lo) & np.isfinite(hi)
+        if ok.any():
+            ax.fill_between(x[ok], lo[ok], hi[ok], color=col, alpha=0.2, lw=0)
         _curve(ax, x, y, ls="-", color=col, lw=1.3, label=f"{m:g} kg")
         feas = c["feasible"].to_numpy().astype(bool)
         ax.plot(x[feas], y[feas], "o", ms=2.4, color=col)
