@@ -384,7 +384,7 @@ def test_merge_exp2_labels_every_band_with_its_source() -> None:
 
 def test_a_penalty_is_never_read_beyond_the_flown_run() -> None:
     sp = np.array([4.0, 7.0, 10.0, 13.0, 16.0])
-    base = np.array([18.4, 11.3, 8.8, 7.8, 7.6])  # calm optimum above 13 m/s
+    base = np.array([18.4, 11.3, 8.8, 7.6, 7.8])  # calm optimum bracketed in 13-16 m/s
     head = np.array([18.5, 12.3, 10.5, 9.9, np.nan])  # this draw cannot fly 16 m/s into 5 m/s
     d = cb.penalty_draw(sp, base, sp, head)
     assert np.isnan(d["change_pct"])  # not extrapolated from 4-13 m/s
@@ -400,7 +400,8 @@ def test_exp3_nominal_draw_reproduces_table3(tmp_path, monkeypatch) -> None:
     from sim.experiments.exp23.exp3 import exp3_tables
     from sim.experiments.exp23.points import exp3_points
 
-    cfg = {**_exp3_cfg(), "parameter_sets": ["paper", "realistic"]}
+    speeds = [4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0]  # the calm optimum bracketed
+    cfg = {**_exp3_cfg(), "parameter_sets": ["paper", "realistic"], "speeds": speeds}
     cfg["scenarios"] = [*cfg["scenarios"], {"name": "cross_5", "temperature_c": 0.0,
                         "relative_humidity_pct": 50.0, "wind_ms": 5.0,
                         "wind_direction": "cross"}]  # fmt: skip
@@ -412,7 +413,11 @@ def test_exp3_nominal_draw_reproduces_table3(tmp_path, monkeypatch) -> None:
     real = t3[(t3["parameter_set"] == "realistic") & (t3["model"] == "sim")]
     b = band.set_index("scenario")
     for r in real.itertuples():
-        assert b.loc[r.scenario, "change_cal_nominal_pct"] == pytest.approx(r.change_pct)
+        nominal = b.loc[r.scenario, "change_cal_nominal_pct"]
+        if r.change_status == "ok" or r.scenario == "baseline":
+            assert nominal == pytest.approx(r.change_pct)
+        else:  # Table 3 flags the number (its calm optimum is at the grid's edge); no band
+            assert np.isnan(nominal)
         assert b.loc[r.scenario, "v_opt_cal_nominal"] == pytest.approx(r.v_opt_ms)
     head = b.loc["head_5"]
     assert head["change_cal_lo_pct"] <= head["change_cal_nominal_pct"] <= head["change_cal_hi_pct"]

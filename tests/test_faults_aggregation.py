@@ -8,6 +8,7 @@ declared table schemas.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -23,6 +24,7 @@ from sim.physics.quasi_steady import trim_power
 from sim.tables import validate
 from sim.vehicle.spec import load_platform
 
+FIXTURE_ENVELOPE = Path(__file__).parent / "fixtures/report/results/exp1/envelope.csv"
 MISSION = {"distance_m": 1000.0, "altitude_m": 20.0, "heading_deg": 0.0}
 SPEEDS = [4.0, 6.0, 8.0, 10.0, 12.0, 14.0]
 PAPER = {
@@ -107,6 +109,17 @@ def _make_infeasible(sim: pd.DataFrame, mask: pd.Series, reason: str) -> pd.Data
     return sim
 
 
+def _with_evidence(out: dict, exp: str) -> dict:
+    """The tables as the aggregate rules write them: with the evidence columns (against the
+    report fixture's envelope; the paper set's platform files)."""
+    from sim.analysis.envelope import Envelope
+    from sim.experiments.exp23.evidence import exp2_evidence, exp3_evidence
+
+    env = Envelope.from_frame(pd.read_csv(FIXTURE_ENVELOPE))
+    add = exp2_evidence if exp == "exp2" else exp3_evidence
+    return add(out, env, lambda platform, _set: load_platform(platform))
+
+
 def _sim(points) -> pd.DataFrame:
     df = pd.DataFrame([_row(p) for p in points], columns=ROW_COLUMNS)
     return df.sort_values("key").reset_index(drop=True)
@@ -117,7 +130,9 @@ def test_one_infeasible_exp2_point_is_reported_and_the_table_computed():
     sim = _sim(exp2_points(cfg))
     bad = (sim["speed_ms"] == 14.0) & (sim["draw"] == 0)
     sim = _make_infeasible(sim, bad, "capacity_x10: tracking error 12 m at t=80 s")
-    out = exp2_tables(sim, cfg, PAPER)  # before: ValueError: no finite draws among 20
+    out = _with_evidence(
+        exp2_tables(sim, cfg, PAPER), "exp2"
+    )  # before: ValueError: no finite draws
     ev, t4 = out["speed_curves"], out["table4"]
     validate(ev, "exp2_speed_curves")
     validate(t4, "exp2_table4")
@@ -137,7 +152,7 @@ def test_a_wholly_infeasible_exp2_case_is_reported_not_fatal():
     sim = _sim(exp2_points(cfg))
     bad = sim["payload_kg"] == 0.6
     sim = _make_infeasible(sim, bad, "infeasible: hover needs 80 % of maximum thrust")
-    out = exp2_tables(sim, cfg, PAPER)
+    out = _with_evidence(exp2_tables(sim, cfg, PAPER), "exp2")
     t4 = validate(out["table4"], "exp2_table4")
     row = t4[(t4["model"] == "sim") & (t4["payload_kg"] == 0.6)].iloc[0]
     assert math.isnan(row["v_opt_ms"]) and "at least 4 valid" in row["note"]
@@ -146,16 +161,16 @@ def test_a_wholly_infeasible_exp2_case_is_reported_not_fatal():
 
 
 def test_one_infeasible_exp3_point_is_reported_and_the_table_computed():
-    cfg = _exp3_cfg()
+    cfg = {**_exp3_cfg(), "speeds": [*SPEEDS, 16.0, 18.0, 20.0]}  # calm optimum bracketed
     sim = _sim(exp3_points(cfg))
-    bad = (sim["speed_ms"] == 14.0) & (sim["wind_along_ms"] == -5.0)
+    bad = (sim["speed_ms"] == 20.0) & (sim["wind_along_ms"] == -5.0)
     sim = _make_infeasible(sim, bad, "capacity_x10: tracking error 20 m at t=60 s")
-    out = exp3_tables(sim, cfg, PAPER)
+    out = _with_evidence(exp3_tables(sim, cfg, PAPER), "exp3")
     curves = validate(out["scenario_curves"], "exp3_scenario_curves")
     t3 = validate(out["table3"], "exp3_table3")
     validate(out["wind_optimal_speed"], "exp3_wind_optimal_speed")
     hit = curves[(curves["model"] == "sim") & (curves["scenario"] == "head_5")]
-    hit = hit[hit["speed_ms"] == 14.0].iloc[0]
+    hit = hit[hit["speed_ms"] == 20.0].iloc[0]
     assert not hit["feasible"] and "tracking error" in hit["infeasible_reason"]
     head = t3[(t3["model"] == "sim") & (t3["scenario"] == "head_5")].iloc[0]
     assert np.isfinite(head["change_pct"]) and head["change_pct"] > 0.0
@@ -164,7 +179,7 @@ def test_one_infeasible_exp3_point_is_reported_and_the_table_computed():
 @pytest.mark.parametrize("table", ["exp2_table4", "exp2_speed_curves"])
 def test_exp23_schemas_allow_extra_columns(table):
     cfg = _exp2_cfg()
-    out = exp2_tables(_sim(exp2_points(cfg)), cfg, PAPER)
+    out = _with_evidence(exp2_tables(_sim(exp2_points(cfg)), cfg, PAPER), "exp2")
     name = table.removeprefix("exp2_")
     frame = out[name].assign(a_new_column=1.0)
     assert "a_new_column" in validate(frame, table).columns

@@ -108,8 +108,9 @@ def test_html_differs_only_in_the_measured_provenance(trees, monkeypatch):
     monkeypatch.setenv("SOURCE_DATE_EPOCH", "1767225600")
     html = []
     for root, templates, sections, _ in tree:
-        out = root / "out" / "r.html"
-        render_report(config, root=root, html_out=out, pdf_out=None, templates=templates,
+        out = root / "out" / "s.html"  # the Provenance section is in the supplement
+        render_report(config, root=root, html_out=root / "out" / "r.html", pdf_out=None,
+                      supplement_html_out=out, templates=templates,
                       sections=sections)  # fmt: skip
         html.append(out.read_text())
     digests = [re.search(r'<code id="content-digest">([0-9a-f]{64})</code>', h) for h in html]

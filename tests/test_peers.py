@@ -483,18 +483,13 @@ def test_variant_provenance_differs() -> None:
         Stolaroff2018(VEH, variant="sqrt")
 
 
-def test_report_peer_sources_table() -> None:
-    from sim.reporting.sections.exp1_validation import peer_sources_table
+def test_peer_sources_table() -> None:
+    """results/exp1/peer_sources.csv (rule exp1_quoted), the supplement's peer table."""
+    from sim.models.peers import peer_notes
 
-    class Ctx:  # the one BuildContext method the builder uses
-        def table(
-            self, label: str, caption: str, columns: list, rows: list, notes: str = "", **_: object
-        ) -> tuple:
-            return label, [c.key for c in columns], rows
-
-    label, cols, rows = peer_sources_table(Ctx())
-    assert label == "tab:exp1-peer-sources" and cols == ["model", "variant", "verdict", "note"]
-    by_model = {r["model"]: r for r in rows}
+    table = peer_notes()  # keyed by the models' ids; the report labels them (report/labels.yaml)
+    assert list(table.columns) == ["model", "reference", "variant", "verdict", "note"]
+    by_model = {r["model"]: r for r in table.to_dict("records")}
     assert len(by_model) == len(PEER_MODELS)
-    assert "as read, unconfirmed" in by_model["D'Andrea 2014"]["note"]
-    assert by_model["Kirschstein 2020"]["verdict"] == "unconfirmed"
+    assert "as read, unconfirmed" in by_model["dandrea2014"]["note"]
+    assert by_model["kirschstein2020"]["verdict"] == "unconfirmed"

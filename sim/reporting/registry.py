@@ -193,9 +193,9 @@ class BuildContext:
         source: str = "",
     ) -> Table:
         """A numbered table; cells are formatted by the columns' formatters (caption and notes
-        are written in the section's partial). ``css_class``: ``"small"`` for a wide table;
-        ``mono_notes``: monospace lines under the notes (e.g. full hashes); ``source``: the
-        result file(s) the rows come from (printed under the table)."""
+        are written in the section's partial). ``css_class``: ``"small"`` for a wide table,
+        ``"tiny"`` for the widest; ``mono_notes``: monospace lines under the notes (e.g. full
+        hashes); ``source``: the result file(s) the rows come from (printed under the table)."""
         rows = list(rows)
         if len(rows) > LONG_TABLE_ROWS and "long" not in css_class.split():
             css_class = f"{css_class} long".strip()  # may break across pages

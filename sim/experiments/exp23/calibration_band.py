@@ -338,8 +338,13 @@ def energy_ratio(
     height_m: float,
 ) -> np.ndarray:
     """``E_qs(spec) / E_qs(nominal)`` at each flown row (its own cruise time and non-cruise
-    energy; NaN where the row has no energy or ``spec`` cannot fly its speed)."""
+    energy; NaN where the row has no energy or ``spec`` cannot fly its speed). The nominal
+    against itself is 1 wherever the closed loop flew, so that draw 0 reproduces the tables
+    even where the quasi-steady trim of the nominal finds no solution."""
     v = np.array([r["speed_ms"] for r in rows], float)
+    if spec is nominal:
+        flown = np.array([r["energy_wh"] for r in rows], float)
+        return np.where(np.isfinite(flown), 1.0, _NAN)
     t_c = np.array([r["cruise_duration_s"] for r in rows], float)
     e_nc = np.array([r["energy_wh"] - r["cruise_energy_wh"] for r in rows], float)
     c_d = cruise(spec, payload, v, scenario, heading_deg, env, height_m)
@@ -426,6 +431,10 @@ def penalty_draw(
     ob = curve_optimum(base_speeds, base_energy)
     o = curve_optimum(speeds, energy)
     sp, en = np.asarray(speeds, float), np.asarray(energy, float)
+    if np.array_equal(sp, np.asarray(base_speeds, float)) and np.array_equal(
+        en, np.asarray(base_energy, float), equal_nan=True
+    ):  # the calm scenario against itself: zero by definition, as in Table 3
+        return {"change_pct": 0.0, "change_own_opt_pct": 0.0, "v_opt_ms": float(o["v_opt_ms"])}
     e_at_base = spline_value(sp, en, ob["v_opt_ms"]) if ob["interior"] else _NAN
 
     def pct(e: float, e0: float) -> float:

@@ -67,7 +67,7 @@ def _fits_table(ctx: BuildContext) -> Any:
             Column("strong", "|r| ≥ 0.8", numeric=False),
         ],
         rows,
-        css_class="small",
+        css_class="tiny",
         source="results/exp1/fit_parameters.csv",
     )
 

@@ -62,7 +62,7 @@ def build2(ctx: BuildContext) -> dict[str, Any]:
                 "param": _band(r, "param"),
                 "cal": _band(r, "cal"),
                 "form": _band(r, "form"),
-                "evidence": str(r.get("evidence_detail") or ""),
+                "evidence": str(r.get("evidence_short") or r.get("evidence_detail") or ""),
             }
         )
     detail = ctx.table(
@@ -83,7 +83,7 @@ def build2(ctx: BuildContext) -> dict[str, Any]:
             Column("evidence", "evidence", numeric=False),
         ],
         rows,
-        css_class="small",
+        css_class="tiny",
         source="results/exp2/table4.csv",
     )
     curves = ctx.csv(
