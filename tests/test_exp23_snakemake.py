@@ -52,3 +52,16 @@ def test_smoke_exp2_exp3_identical_with_one_and_two_cores(tmp_path):
     }
     assert expected <= set(one)
     assert one == two
+
+
+def test_rules_that_read_the_cases_also_read_the_parameter_sets():
+    """A case may fly only some parameter sets (``parameter_sets`` of the case, a subset of the
+    section's); a rule given the cases without the section's sets checks the case against the
+    default ``[paper]`` and fails (exp2_parameter_mc did, on the full config's M100 case)."""
+    import re
+
+    for smk in sorted((ROOT / "workflow" / "rules").glob("exp[23]*.smk")):
+        for keys in re.findall(r"for k in \(([^)]*)\)", smk.read_text()):
+            names = {k.strip().strip('"') for k in keys.split(",") if k.strip()}
+            if "cases" in names:
+                assert "parameter_sets" in names, f"{smk.name}: {sorted(names)}"

@@ -64,7 +64,7 @@ rule exp2_parameter_mc:
     output:
         draws=f"{EXP2_RES}/parameter_mc.csv",
     params:
-        cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "parameter_mc")},
+        cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "parameter_mc", "parameter_sets")},
     log:
         f"{LOGS}/exp2/exp2_parameter_mc.log",
     benchmark:
