@@ -217,3 +217,23 @@ def test_parameter_monte_carlo_bands_stay_with_the_paper_set(tmp_path, monkeypat
     curves = out["speed_curves"]
     real = curves[(curves["parameter_set"] == "realistic") & (curves["model"] == "sim")]
     assert len(real) and real["energy_param_lo_wh"].isna().all()
+
+
+def test_the_paper_curve_past_its_propeller_efficiency_is_infeasible_not_fatal():
+    """Above 33.6 m/s airspeed the Typhoon's linear eta_prop(v) falls to <= 0 (the equations are
+    undefined there); a point flown that fast into a headwind is a failed paper point with its
+    reason, and the rest of the curve stands (the full run stopped there)."""
+    from sim.experiments.exp23.exp3 import _scenario_curve
+    from sim.experiments.exp23.points import Scenario
+
+    head = Scenario("head_10", 25.0, 50.0, wind_along_ms=-10.0)
+    curve = _scenario_curve(
+        pd.DataFrame(), "typhoon_h480", 0.5, head, [10.0, 20.0, 30.0], "paper", 5000.0
+    )
+    assert np.isfinite(curve["energy_wh"].iloc[:2]).all()  # (the pack may be too small: a verdict)
+    last = curve.iloc[2]
+    assert not last["feasible"] and np.isnan(last["energy_wh"])
+    assert (
+        "undefined" in last["infeasible_reason"]
+        and "propeller efficiency" in last["infeasible_reason"]
+    )

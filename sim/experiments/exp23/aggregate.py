@@ -38,6 +38,7 @@ __all__ = [
     "curve_optimum",
     "exp3_shared_beyond_keys",
     "nominal_curve",
+    "paper_energy_calm_wh",
     "paper_energy_wind_wh",
     "paper_feasibility",
     "paper_verdict",
@@ -131,6 +132,9 @@ def paper_verdict(
     """(feasible, reason, :class:`ExitStatus`) of a paper-model mission: the platform's thrust
     limit (``infeasible``) and its real pack's nominal energy (``battery_depleted``)."""
     spec = load_platform(platform)
+    if not math.isfinite(energy_wh):
+        why = "the paper's equations give no energy here (eta_prop extrapolated to <= 0)"
+        return False, why, ExitStatus.INFEASIBLE
     if payload_kg > spec.max_payload_kg:
         return (
             False,
@@ -150,6 +154,18 @@ def paper_verdict(
 def paper_feasibility(platform: str, payload_kg: float, energy_wh: float) -> tuple[bool, str]:
     """(feasible, reason) of :func:`paper_verdict`."""
     return paper_verdict(platform, payload_kg, energy_wh)[:2]
+
+
+def paper_energy_calm_wh(
+    platform: str, payload_kg: float, speed_ms: float, distance_m: float, rho: float
+) -> float:
+    """The paper's mission energy in calm air (Wh); NaN where its equations are undefined (the
+    linear eta_prop(v) extrapolated to <= 0 at a speed beyond the paper's range)."""
+    try:
+        b = paper_breakdown(platform, payload_kg, speed_ms, distance_m=distance_m, rho=rho)
+    except ValueError:
+        return _NAN
+    return b.energy_wh
 
 
 def paper_energy_wind_wh(

@@ -23,6 +23,7 @@ from sim.experiments.exp23.aggregate import (
     band,
     curve_optimum,
     nominal_curve,
+    paper_energy_calm_wh,
     paper_verdict,
 )
 from sim.experiments.exp23.points import (
@@ -32,7 +33,7 @@ from sim.experiments.exp23.points import (
     parameter_sets,
     speed_grid,
 )
-from sim.models.paper import PAPER_RHO, paper_breakdown
+from sim.models.paper import PAPER_RHO
 from sim.physics.atmosphere import Environment
 
 __all__ = [
@@ -429,10 +430,7 @@ def _set_tables(
         if not with_paper:
             continue
         # --- paper equations (only with the paper's parameters) ---
-        e_paper = [
-            paper_breakdown(platform, m, v, distance_m=dist, rho=PAPER_RHO).energy_wh
-            for v in speeds
-        ]
+        e_paper = [paper_energy_calm_wh(platform, m, v, dist, PAPER_RHO) for v in speeds]
         pp_curves = _mc_curves(mc_draws, platform, m, "paper", len(speeds))
         rows, feas = _paper_curve_rows(platform, m, speeds, e_paper, pp_curves, dist)
         curves += rows

@@ -28,6 +28,7 @@ from sim.experiments.exp23.points import (
     speed_grid,
     unnamed,
 )
+from sim.flight.status import ExitStatus
 from sim.physics.atmosphere import moist_air_density
 
 __all__ = ["exp3_tables"]
@@ -187,8 +188,13 @@ def _scenario_curve(
                 }
             )
         else:
-            e, rho = paper_energy_wind_wh(platform, m, v, s, dist)
-            ok, why, status = paper_verdict(platform, m, e)
+            try:
+                e, rho = paper_energy_wind_wh(platform, m, v, s, dist)
+                ok, why, status = paper_verdict(platform, m, e)
+            except ValueError as exc:  # e.g. eta_prop extrapolated to <= 0 at a high airspeed
+                rho = moist_air_density(s.temperature_c, s.relative_humidity_pct)
+                e, ok, status = _NAN, False, ExitStatus.INFEASIBLE
+                why = f"the paper's equations are undefined here: {exc}"
             rows.append(
                 {
                     "energy_wh": e,
