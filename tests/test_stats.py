@@ -332,3 +332,15 @@ def test_table2_deterministic_and_group_seeded() -> None:
 def test_table2_missing_column() -> None:
     with pytest.raises(ValueError, match="energy_sim_wh"):
         st.table2(pd.DataFrame({"payload_g": [0], "energy_real_wh": [1.0]}))
+
+
+def test_spline_optimum_is_not_moved_by_a_singular_end() -> None:
+    """The paper's Octocopter curve: 1 m/s steps up to 36 m/s where its eta_prop(v) reaches 0
+    (1.9e18 Wh). The spline through it rang below the flown minimum near 34.6 m/s, far from the
+    flown minimum at 16 m/s; the optimum is sought between the minimum's flown neighbours."""
+    v = np.arange(7.0, 37.0)
+    e = 600.0 + 2.0 * (v - 16.2) ** 2
+    e[-1] = 1.9e18
+    r = st.spline_optimum(v, e)
+    assert r.interior and 15.0 < r.v_opt < 17.0
+    assert r.v_opt == pytest.approx(16.2, abs=1e-3) and r.e_min == pytest.approx(600.0, abs=0.1)

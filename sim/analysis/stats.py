@@ -392,6 +392,9 @@ SPLINE_XATOL = 1e-10
 #: Fewest valid points of the curve, and of the run holding the minimum, for a spline optimum.
 SPLINE_MIN_POINTS = 4
 SPLINE_MIN_SEGMENT = 3
+#: Flown points either side of the lowest flown energy whose spline locates an interior optimum
+#: (a local interpolant: a far, steep end of the curve cannot move it).
+SPLINE_HALF_WINDOW = 4
 
 
 def _valid_runs(ok: np.ndarray) -> list[tuple[int, int]]:
@@ -417,7 +420,9 @@ def spline_optimum(
 
     ``scipy.interpolate.CubicSpline`` (``bc_type`` "not-a-knot", the default, or "natural")
     through the contiguous run of valid points holding the lowest flown energy (class
-    docstring); the minimum is located on a grid of ``SPLINE_GRID_POINTS`` points over that run
+    docstring); an interior minimum is located, on the spline of the ``SPLINE_HALF_WINDOW``
+    flown points either side of the lowest flown energy, on a grid of ``SPLINE_GRID_POINTS``
+    points between that point's flown neighbours (over the whole run when that point ends it)
     and refined with ``scipy.optimize.minimize_scalar`` (bounded) on the two neighbouring grid
     cells. Raises ``ValueError`` on fewer than ``SPLINE_MIN_POINTS`` valid points in all or
     ``SPLINE_MIN_SEGMENT`` in that run, duplicate speeds, non-finite speeds or mismatched
@@ -460,8 +465,18 @@ def spline_optimum(
     else:
         limit = f"next to a failed run at {v[hi]:g} m/s" if hi < v.size else "highest flown speed"
     interior = not limit
-    spline = interpolate.CubicSpline(vv, ee, bc_type=bc_type)
-    grid = np.linspace(vv[0], vv[-1], SPLINE_GRID_POINTS)
+    if interior:
+        # an interior optimum is read from the spline of the flown points around the lowest
+        # flown energy, between its flown neighbours: a spline through a whole curve that rises
+        # steeply at one end (the paper's eta_prop(v) -> 0) rings everywhere, by orders of
+        # magnitude more than the curvature of the minimum
+        a = max(lo, i_low - SPLINE_HALF_WINDOW)
+        b = min(hi, i_low + SPLINE_HALF_WINDOW + 1)
+        spline = interpolate.CubicSpline(v[a:b], e[a:b], bc_type=bc_type)
+        grid = np.linspace(v[i_low - 1], v[i_low + 1], SPLINE_GRID_POINTS)
+    else:
+        spline = interpolate.CubicSpline(vv, ee, bc_type=bc_type)
+        grid = np.linspace(vv[0], vv[-1], SPLINE_GRID_POINTS)
     vals = spline(grid)
     i = int(np.argmin(vals))
     seg = (float(vv[0]), float(vv[-1]))
