@@ -159,7 +159,7 @@ def _speed_rows(t4: pd.DataFrame, quotes: Mapping[str, Any]) -> list[dict]:
             ours_hi=float(np.nanmax(vs)), unit="m/s", n=len(own),
             n_consistent=int(((vs >= lo - V_MATCH_MS) & (vs <= hi + V_MATCH_MS)).sum()),
             verdict="not comparable",
-            depends_on="airspeed above the flown ~11 m/s",
+            depends_on="airspeed above the validated envelope",
             note="not one of the paper's platforms: the vehicle that flew",
         ))  # fmt: skip
     return rows
