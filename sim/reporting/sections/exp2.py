@@ -64,7 +64,7 @@ def _rows(ctx: BuildContext, t4: pd.DataFrame) -> list[dict[str, Any]]:
                 row[f"{tag}_band"] = cal if cal != MISSING else _band(r, "param" if ps == "paper"
                                                                        else "form")  # fmt: skip
                 row[f"{tag}_e"] = e
-                row[f"{tag}_ev"] = str(r.get("evidence_short") or r.get("evidence", ""))
+                row[f"{tag}_ev"] = _brief(str(r.get("evidence_short") or r.get("evidence", "")))
             eq = sel[sel["model"] == "paper"]
             row["eq_v"] = fnum(eq["v_opt_ms"].iloc[0]) if len(eq) else None
             row["eq_e"] = fnum(eq["e_min_wh"].iloc[0]) if len(eq) else None
@@ -74,6 +74,14 @@ def _rows(ctx: BuildContext, t4: pd.DataFrame) -> list[dict[str, Any]]:
             row["paper"] = MISSING if pv == MISSING else f"{pv} / {pe}"
             rows.append(row)
     return rows
+
+
+def _brief(evidence: str, keep: int = 2) -> str:
+    """The first ``keep`` parts of an evidence text ("transfer; airspeed x1.5; mu x1.4; ...")
+    and how many more there are (the supplement's table lists them all)."""
+    parts = [p.strip() for p in evidence.split(";") if p.strip()]
+    more = len(parts) - keep
+    return "; ".join(parts[:keep]) + (f" (+{more})" if more > 0 else "")
 
 
 def build(ctx: BuildContext) -> dict[str, Any]:
