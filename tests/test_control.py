@@ -98,7 +98,9 @@ def _closed_loop(name: str, seconds: float, init, ref, payload=0.0, dt=0.005, cd
     for _ in range(round(seconds / cdt)):
         q = d.qpos.tolist()
         qv = d.qvel.tolist()
-        d.ctrl[:] = ctl.update(q, qv, d.xmat[vm.body_id].tolist(), qv[3:], ref, 0.0)
+        state = {"x": q[:3], "v": qv[:3], "R": d.xmat[vm.body_id], "w": qv[3:]}
+        flat = {"x": ref[0:3], "x_dot": ref[3:6], "x_ddot": ref[6:9], "yaw": 0.0}
+        d.ctrl[:] = ctl.update(d.time, state, flat)
         mujoco.mj_step(vm.model, d, nstep=round(cdt / dt))
         xs.append(d.qpos[:3].copy())
     return d, np.array(xs)

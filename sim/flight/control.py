@@ -1,4 +1,10 @@
-"""PX4-like cascaded multirotor controller, compiled, for one vehicle or a batch in lockstep.
+"""The controller interface of the closed loop, and its PX4-like cascaded multirotor controller.
+
+A controller (:class:`Controller`, after RotorPy's ``ControlTemplate``) has an ``update(t, state,
+flat_output)`` for one vehicle and, for the compiled closed loop, a record type and an update
+kernel (:func:`sim.flight.kernels.register_controller`): the loop keeps one record per flight and
+calls the kernel registered for its type. :class:`PositionController` is the cascade below; its
+law is :func:`sim.flight.kernels.cascade_update` and its mixer :func:`sim.flight.kernels.mix`.
 
 Cascade (as in PX4's ``mc_pos_control`` -> ``mc_att_control`` -> ``mc_rate_control`` ->
 control allocation), all run at the same control rate with a zero-order hold in between:
@@ -39,23 +45,24 @@ stated here and checked by the tests (hover hold, mission tracking, landing erro
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
-import numba
 import numpy as np
 
+from sim.flight import kernels
 from sim.physics.constants import STANDARD_GRAVITY_MS2 as GRAVITY_MS2
+from sim.physics.power_chain import MAX_ROTORS
 
 __all__ = [
     "GRAVITY_MS2",
-    "ControllerBatch",
+    "Controller",
     "ControllerConfig",
     "ControllerGains",
     "Mixer",
     "PositionController",
-    "cascade_one",
 ]
 
 
@@ -154,71 +161,13 @@ class ControllerGains:
         return ControllerGains(**{k: v * factor for k, v in self.__dict__.items()})
 
 
-@numba.njit(cache=True)
-def _mix(rows, n, tmax, collective, tx, ty, tz, out):
-    """Mixer law on ``rows`` (pseudo-inverse rows, first ``n`` used) into ``out[:n]``."""
-    lo, hi = math.inf, -math.inf
-    for i in range(n):
-        o = rows[i, 0] * collective + rows[i, 1] * tx + rows[i, 2] * ty + rows[i, 3] * tz
-        out[i] = o
-        lo = min(lo, o)
-        hi = max(hi, o)
-    if lo >= 0.0 and hi <= tmax:  # fast path: the full demand fits
-        return
-    u = np.empty(n)
-    lo, hi = math.inf, -math.inf
-    for i in range(n):
-        u[i] = rows[i, 0] * collective + rows[i, 1] * tx + rows[i, 2] * ty
-        lo = min(lo, u[i])
-        hi = max(hi, u[i])
-    if lo < 0.0 or hi > tmax:
-        att = np.empty(n)
-        a_lo, a_hi = math.inf, -math.inf
-        for i in range(n):
-            att[i] = rows[i, 1] * tx + rows[i, 2] * ty
-            a_lo = min(a_lo, att[i])
-            a_hi = max(a_hi, att[i])
-        span = a_hi - a_lo
-        if span > tmax:  # roll/pitch alone exceed the range: scale it to fit
-            s = tmax / span
-            for i in range(n):
-                att[i] = att[i] * s
-        # uniform shift (collective change) to bring everything into range
-        b_lo, b_hi = math.inf, -math.inf
-        for i in range(n):
-            b = rows[i, 0] * collective + att[i]
-            b_lo = min(b_lo, b)
-            b_hi = max(b_hi, b)
-        shift = 0.0
-        if b_lo < 0.0:
-            shift = -b_lo
-        elif b_hi > tmax:
-            shift = tmax - b_hi
-        for i in range(n):
-            u[i] = rows[i, 0] * collective + att[i] + shift
-    k = 1.0
-    for i in range(n):
-        yi = rows[i, 3] * tz
-        if yi > 0.0:
-            room = tmax - u[i]
-            if room < k * yi:
-                k = max(room, 0.0) / yi
-        elif yi < 0.0:
-            room = u[i]
-            if room < -k * yi:
-                k = max(room, 0.0) / -yi
-    for i in range(n):
-        t = u[i] + k * (rows[i, 3] * tz)
-        out[i] = 0.0 if t < 0.0 else (tmax if t > tmax else t)
-
-
 class Mixer:
     """Control allocation: (collective N, torque Nm x3) -> per-rotor thrust (N), saturating.
 
     Allocation ``[T, tau_x, tau_y, tau_z]^T = A t`` with rows ``1``, ``y_i``, ``-x_i`` and
     ``-s_i c`` (positions relative to the CoM; ``s_i = +1`` counter-clockwise from above gives a
     negative reaction yaw torque).  The mixer uses the Moore-Penrose pseudo-inverse of ``A``;
-    the saturation law is the compiled :func:`_mix`, shared with :class:`ControllerBatch`.
+    the saturation law is the kernel :func:`sim.flight.kernels.mix`.
     """
 
     __slots__ = ("n", "rows", "tmax")
@@ -238,163 +187,86 @@ class Mixer:
         )
         if np.linalg.matrix_rank(a) < 4:
             raise ValueError("rotor layout cannot produce independent thrust, roll, pitch and yaw")
+        if len(pos) > MAX_ROTORS:
+            raise ValueError(f"at most {MAX_ROTORS} rotors, got {len(pos)}")
         self.n = len(pos)
         self.rows = np.ascontiguousarray(np.linalg.pinv(a))  # (n, 4)
         self.tmax = float(max_thrust_per_rotor_n)
         del com_z_m  # thrust is along body z, so a CoM shift along z creates no moment arm
 
+    def fill(self, record: np.void) -> None:
+        """Write the mixer into a :data:`sim.flight.kernels.CASCADE_DTYPE` record."""
+        record["n_rotors"] = self.n
+        record["max_thrust_n"] = self.tmax
+        record["mixer"][: self.n] = self.rows
+
     def mix(self, collective: float, tx: float, ty: float, tz: float) -> list[float]:
         """Per-rotor thrusts within [0, max], roll/pitch prioritised over collective over yaw."""
+        rec = np.zeros((), dtype=kernels.CASCADE_DTYPE)
+        self.fill(rec)
         out = np.empty(self.n)
-        _mix(self.rows, self.n, self.tmax, collective, tx, ty, tz, out)
+        kernels.mix(rec[()], collective, tx, ty, tz, out)
         return out.tolist()
 
 
-# Per-vehicle constants of the cascade, one row per vehicle (PositionController._c order).
-_KP_XY, _KP_Z, _KV_XY, _KV_Z, _KI_XY, _KI_Z, _K_ATT, _K_ATT_YAW, _K_RATE, _K_RATE_YAW = range(10)
-_M, _JX, _JY, _JZ, _VMAX, _F_MIN, _F_MAX, _TAN_TILT, _DT, _IXY_LIM, _IZ_LIM = range(10, 21)
-_NCONST = 21
+class Controller(ABC):
+    """What the closed loop needs of a vehicle's controller (after RotorPy's ``ControlTemplate``).
 
+    ``update(t, state, flat_output)`` runs one control step for this vehicle: ``state`` has the
+    position ``x`` (world ENU, m), velocity ``v`` (m/s), body-to-world rotation ``R`` (row-major
+    9 floats, MuJoCo's ``xmat``), body rates ``w`` (rad/s) and ``on_ground``; ``flat_output``
+    the set-point ``x``, ``x_dot``, ``x_ddot`` (world) and ``yaw`` (rad, from east,
+    counter-clockwise). It returns the per-rotor thrust commands (N).
 
-@numba.njit(cache=True)
-def cascade_one(c, integ, rows, nrot, tmax, p, v, rmat, w, ref, yaw_ref, integrate, out):
-    """The whole cascade for one vehicle (module docstring); returns the thrust saturation.
-
-    ``c`` (21,) constants, ``integ`` (3,) velocity integrals (updated in place), ``rows``
-    (nmax, 4) mixer pseudo-inverse of which the first ``nrot`` rows are used, ``p``, ``v``
-    position and velocity (first 3 entries), ``rmat`` (9,) body-to-world rotation row-major,
-    ``w`` (3,) body rates, ``ref`` (9,) set-point, ``out`` the rotor thrusts (first ``nrot``).
-    Compiled; the lockstep runner's kernel calls it for each vehicle.
+    For the compiled closed loop a controller is a record type ``dtype`` (its constants and its
+    state, one record per flight: :meth:`record`) with an update kernel of the signature of
+    :func:`sim.flight.kernels.cascade_update`, registered for that type with
+    :func:`sim.flight.kernels.register_controller`; the loop calls the kernel of the record it
+    holds. ``update`` runs the same kernel on this controller's own record.
     """
-    kp_xy = c[0]
-    kp_z = c[1]
-    kv_xy = c[2]
-    kv_z = c[3]
-    ki_xy = c[4]
-    ki_z = c[5]
-    k_att = c[6]
-    k_att_yaw = c[7]
-    k_rate = c[8]
-    k_rate_yaw = c[9]
-    m = c[10]
-    jx = c[11]
-    jy = c[12]
-    jz = c[13]
-    vmax = c[14]
-    f_min = c[15]
-    f_max = c[16]
-    tan_tilt = c[17]
-    dt = c[18]
-    ixy_lim = c[19]
-    iz_lim = c[20]
-    px, py, pz = p[0], p[1], p[2]
-    # --- position P -> velocity command
-    cx = kp_xy * (ref[0] - px)
-    cy = kp_xy * (ref[1] - py)
-    cz = kp_z * (ref[2] - pz)
-    ch = cx * cx + cy * cy
-    if ch > vmax * vmax:
-        s = vmax / math.sqrt(ch)
-        cx *= s
-        cy *= s
-    if cz > vmax:
-        cz = vmax
-    elif cz < -vmax:
-        cz = -vmax
-    ex = ref[3] + cx - v[0]
-    ey = ref[4] + cy - v[1]
-    ez = ref[5] + cz - v[2]
-    # --- velocity PI + feed-forward -> acceleration -> thrust vector
-    fx = m * (ref[6] + kv_xy * ex + ki_xy * integ[0])
-    fy = m * (ref[7] + kv_xy * ey + ki_xy * integ[1])
-    fz = m * (ref[8] + kv_z * ez + ki_z * integ[2] + GRAVITY_MS2)
-    st = False
-    if fz < f_min:
-        fz = f_min
-        st = True
-    elif fz > f_max:
-        fz = f_max
-        st = True
-    fh2 = fx * fx + fy * fy
-    fh_max = fz * tan_tilt
-    room2 = f_max * f_max - fz * fz
-    if room2 < fh_max * fh_max:
-        fh_max = math.sqrt(room2) if room2 > 0.0 else 0.0
-    if fh2 > fh_max * fh_max:
-        s = fh_max / math.sqrt(fh2)
-        fx *= s
-        fy *= s
-        st = True
-    if integrate and not st:
-        ix = integ[0] + ex * dt
-        iy = integ[1] + ey * dt
-        iz = integ[2] + ez * dt
-        integ[0] = ixy_lim if ix > ixy_lim else (-ixy_lim if ix < -ixy_lim else ix)
-        integ[1] = ixy_lim if iy > ixy_lim else (-ixy_lim if iy < -ixy_lim else iy)
-        integ[2] = iz_lim if iz > iz_lim else (-iz_lim if iz < -iz_lim else iz)
-    # --- desired attitude: b3 along f, heading from yaw_ref
-    fn = math.sqrt(fx * fx + fy * fy + fz * fz)
-    b3x = fx / fn
-    b3y = fy / fn
-    b3z = fz / fn
-    yr = yaw_ref
-    if yr == 0.0:
-        hx, hy = 1.0, 0.0
-    else:
-        hx = math.cos(yr)
-        hy = math.sin(yr)
-    # b2 = normalize(b3 x h), h = (hx, hy, 0)
-    b2x = -b3z * hy
-    b2y = b3z * hx
-    b2z = b3x * hy - b3y * hx
-    n2 = 1.0 / math.sqrt(b2x * b2x + b2y * b2y + b2z * b2z)
-    b2x *= n2
-    b2y *= n2
-    b2z *= n2
-    # b1 = b2 x b3
-    b1x = b2y * b3z - b2z * b3y
-    b1y = b2z * b3x - b2x * b3z
-    b1z = b2x * b3y - b2y * b3x
-    r00, r01, r02 = rmat[0], rmat[1], rmat[2]
-    r10, r11, r12 = rmat[3], rmat[4], rmat[5]
-    r20, r21, r22 = rmat[6], rmat[7], rmat[8]
-    # M = Rd^T R, M_ij = b_i . r_j (r_j = column j of R); e_R = 1/2 vee(M - M^T)
-    erx = 0.5 * ((b3x * r01 + b3y * r11 + b3z * r21) - (b2x * r02 + b2y * r12 + b2z * r22))
-    ery = 0.5 * ((b1x * r02 + b1y * r12 + b1z * r22) - (b3x * r00 + b3y * r10 + b3z * r20))
-    erz = 0.5 * ((b2x * r00 + b2y * r10 + b2z * r20) - (b1x * r01 + b1y * r11 + b1z * r21))
-    # --- attitude P -> body rate command; rate P + gyroscopic term -> torque
-    wx, wy, wz = w[0], w[1], w[2]
-    tx = jx * k_rate * (-k_att * erx - wx) + (jz - jy) * wy * wz
-    ty = jy * k_rate * (-k_att * ery - wy) + (jx - jz) * wz * wx
-    tz = jz * k_rate_yaw * (-k_att_yaw * erz - wz) + (jy - jx) * wx * wy
-    # --- collective: projection of f on the current body z axis
-    coll = fx * r02 + fy * r12 + fz * r22
-    if coll < 0.0:
-        coll = 0.0
-    _mix(rows, nrot, tmax, coll, tx, ty, tz, out)
-    return st
+
+    dtype: ClassVar[np.dtype]
+    kernel: ClassVar[Any]
+
+    @abstractmethod
+    def record(self) -> np.ndarray:
+        """A fresh 0-d record of :attr:`dtype` for one flight (constants set, state zero)."""
+
+    def update(
+        self, t: float, state: Mapping[str, Any], flat_output: Mapping[str, Any]
+    ) -> list[float]:
+        """One control step (class docstring); the state lives in this controller's record."""
+        del t  # the controllers here are time-invariant
+        rec = self._state()
+        out = np.zeros(int(rec["n_rotors"]))
+        ref = np.empty(9)
+        ref[0:3] = flat_output["x"]
+        ref[3:6] = flat_output.get("x_dot", (0.0, 0.0, 0.0))
+        ref[6:9] = flat_output.get("x_ddot", (0.0, 0.0, 0.0))
+        self.kernel(
+            rec[()],
+            np.asarray(state["x"], dtype=float),
+            np.asarray(state["v"], dtype=float),
+            np.asarray(state["R"], dtype=float).reshape(9),
+            np.asarray(state["w"], dtype=float),
+            ref,
+            float(flat_output.get("yaw", 0.0)),
+            not bool(state.get("on_ground", False)),
+            out,
+        )
+        return out.tolist()
+
+    def _state(self) -> np.ndarray:
+        if getattr(self, "_rec", None) is None:
+            self._rec = self.record()
+        return self._rec
 
 
-@numba.njit(cache=True)
-def _cascade(c, integ, sat, rows, nrot, tmax, p, v, rmat, w, ref, yaw_ref, integrate, run, out):
-    """:func:`cascade_one` for the rows ``run`` of K vehicles (row k of every array = vehicle k).
-
-    ``sat`` (K,) receives each updated vehicle's thrust saturation; the other rows are left
-    as they are. Each vehicle's arithmetic is its own.
-    """
-    for k in range(c.shape[0]):
-        if run[k]:
-            sat[k] = cascade_one(
-                c[k], integ[k], rows[k], nrot[k], tmax[k], p[k], v[k], rmat[k], w[k], ref[k],
-                yaw_ref[k], integrate[k], out[k],
-            )  # fmt: skip
-
-
-class PositionController:
+class PositionController(Controller):
     """Full cascade from position/velocity/acceleration set-points to rotor thrusts (one vehicle).
 
-    The law is the compiled :func:`_cascade`; :class:`ControllerBatch` runs it for many
-    vehicles at once from the controllers' own constants and states.
+    The law is the kernel :func:`sim.flight.kernels.cascade_update` on a
+    :data:`sim.flight.kernels.CASCADE_DTYPE` record (gains, limits, mixer, velocity integrals).
 
     Args:
         mass_kg: vehicle + payload mass.
@@ -406,6 +278,9 @@ class PositionController:
         control_dt_s: control period (s), used by the integrator.
         config: :class:`ControllerConfig` (saturation settings).
     """
+
+    dtype = kernels.CASCADE_DTYPE
+    kernel = staticmethod(kernels.cascade_update)
 
     def __init__(
         self,
@@ -423,128 +298,38 @@ class PositionController:
             raise ValueError(f"max_tilt_deg must be in (0, 90), got {max_tilt_deg!r}")
         if mixer.n != n_rotors:
             raise ValueError(f"mixer has {mixer.n} rotors, n_rotors is {n_rotors}")
-        self.m = float(mass_kg)
-        self.jx, self.jy, self.jz = (float(v) for v in inertia_kgm2)
         self.mixer = mixer
         self.g = gains
-        self.dt = float(control_dt_s)
-        self.tan_tilt = math.tan(math.radians(max_tilt_deg))
-        self.f_max = config.thrust_headroom * n_rotors * max_thrust_per_rotor_n
-        self.f_min = config.min_thrust_share * n_rotors * max_thrust_per_rotor_n
-        self.vcorr_max = config.max_velocity_correction_ms
-        self.i_lim = config.integral_limit_ms2
-        g = gains
-        self.constants = np.array(
-            (g.kp_xy, g.kp_z, g.kv_xy, g.kv_z, g.ki_xy, g.ki_z, g.k_att, g.k_att_yaw,
-             g.k_rate, g.k_rate_yaw, self.m, self.jx, self.jy, self.jz, self.vcorr_max,
-             self.f_min, self.f_max, self.tan_tilt, self.dt,
-             self.i_lim / g.ki_xy, self.i_lim / g.ki_z),
-        )  # fmt: skip
-        self._batch = ControllerBatch([self])
+        self._rec: np.ndarray | None = None
+        r = np.zeros((), dtype=self.dtype)
+        for name in ("kp_xy", "kp_z", "kv_xy", "kv_z", "ki_xy", "ki_z", "k_att", "k_att_yaw",
+                     "k_rate", "k_rate_yaw"):  # fmt: skip
+            r[name] = getattr(gains, name)
+        r["mass_kg"] = float(mass_kg)
+        r["jx"], r["jy"], r["jz"] = (float(v) for v in inertia_kgm2)
+        r["max_velocity_correction_ms"] = config.max_velocity_correction_ms
+        r["f_min"] = config.min_thrust_share * n_rotors * max_thrust_per_rotor_n
+        r["f_max"] = config.thrust_headroom * n_rotors * max_thrust_per_rotor_n
+        r["tan_tilt"] = math.tan(math.radians(max_tilt_deg))
+        r["dt"] = float(control_dt_s)
+        r["integral_limit_xy"] = config.integral_limit_ms2 / gains.ki_xy
+        r["integral_limit_z"] = config.integral_limit_ms2 / gains.ki_z
+        mixer.fill(r)
+        self._template = r
+
+    def record(self) -> np.ndarray:
+        """A fresh record: the constants, zero integrals."""
+        return self._template.copy()
 
     @property
     def integrals(self) -> tuple[float, float, float]:
-        """The velocity integrals (x, y, z)."""
-        return tuple(self._batch.integrals[0].tolist())  # type: ignore[return-value]
+        """The velocity integrals (x, y, z) of :meth:`update`."""
+        return tuple(self._state()["integral"].tolist())  # type: ignore[return-value]
 
     @property
     def saturated(self) -> bool:
-        """Whether the last update saturated the thrust vector."""
-        return bool(self._batch.saturated[0])
-
-    def reset_integrators(self) -> None:
-        """Zero the velocity integrals (e.g. on arming)."""
-        self._batch.integrals[:] = 0.0
-
-    def update(
-        self,
-        p: Sequence[float],
-        v: Sequence[float],
-        rmat: Sequence[float],
-        w: Sequence[float],
-        ref: Sequence[float],
-        yaw_ref: float,
-        integrate: bool = True,
-    ) -> list[float]:
-        """One control step.
-
-        Args:
-            p: position (x, y, z) world ENU (m).
-            v: velocity world (m/s).
-            rmat: body-to-world rotation, row-major 9 floats (MuJoCo ``xmat``).
-            w: body angular velocity (rad/s).
-            ref: (px, py, pz, vx, vy, vz, ax, ay, az) set-point.
-            yaw_ref: commanded yaw (rad, from east, counter-clockwise).
-            integrate: False freezes the velocity integrators (vehicle on the ground).
-
-        Returns:
-            per-rotor thrust commands (N).
-        """
-        b = self._batch
-        out = b.update(
-            np.asarray(p, dtype=float)[None, :3],
-            np.asarray(v, dtype=float)[None, :3],
-            np.asarray(rmat, dtype=float)[None, :9],
-            np.asarray(w, dtype=float)[None, :3],
-            np.asarray(ref, dtype=float)[None, :9],
-            np.array([bool(integrate)]),
-            np.array([float(yaw_ref)]),
-        )
-        return out[0, : self.mixer.n].tolist()
+        """Whether the last :meth:`update` saturated the thrust vector."""
+        return bool(self._state()["saturated"])
 
 
-class ControllerBatch:
-    """The cascades of K vehicles, stepped together (one compiled call per control step).
-
-    Built from :class:`PositionController` objects (their constants, mixers and current
-    integrals); row k of every array is vehicle k. :meth:`select` keeps a subset of the rows
-    (vehicles that have finished leave the batch).
-    """
-
-    def __init__(self, controllers: Sequence[PositionController]) -> None:
-        if not controllers:
-            raise ValueError("ControllerBatch needs at least one controller")
-        k = len(controllers)
-        nmax = max(c.mixer.n for c in controllers)
-        self.constants = np.stack([c.constants for c in controllers])
-        self.rows = np.zeros((k, nmax, 4))
-        for i, c in enumerate(controllers):
-            self.rows[i, : c.mixer.n] = c.mixer.rows
-        self.n_rotors = np.array([c.mixer.n for c in controllers], dtype=np.int64)
-        self.tmax = np.array([c.mixer.tmax for c in controllers])
-        self.integrals = np.zeros((k, 3))
-        self.saturated = np.zeros(k, dtype=np.bool_)
-        self._out = np.zeros((k, nmax))
-        self._yaw0 = np.zeros(k)
-        self._all = np.ones(k, dtype=np.bool_)
-
-    def select(self, keep: np.ndarray) -> None:
-        """Keep only the vehicles ``keep`` (indices or a boolean mask), in that order."""
-        for name in ("constants", "rows", "n_rotors", "tmax", "integrals", "saturated", "_out",
-                     "_yaw0", "_all"):  # fmt: skip
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
-
-    def update(
-        self,
-        p: np.ndarray,
-        v: np.ndarray,
-        rmat: np.ndarray,
-        w: np.ndarray,
-        ref: np.ndarray,
-        integrate: np.ndarray,
-        yaw_ref: np.ndarray | None = None,
-        run: np.ndarray | None = None,
-    ) -> np.ndarray:
-        """Rotor thrust commands (K, n_max) (zero beyond a vehicle's rotors); arrays (K, ...).
-
-        ``p``, ``v`` world position and velocity, ``rmat`` body-to-world rotation row-major
-        (K, 9), ``w`` body rates, ``ref`` the (K, 9) set-points, ``integrate`` (K,) False
-        freezes a vehicle's integrals, ``yaw_ref`` (K,) commanded yaw (default 0), ``run``
-        (K,) the vehicles to update (default all; the others keep their state and output).
-        """
-        _cascade(
-            self.constants, self.integrals, self.saturated, self.rows, self.n_rotors, self.tmax,
-            p, v, rmat, w, ref, self._yaw0 if yaw_ref is None else yaw_ref, integrate,
-            self._all if run is None else run, self._out,
-        )  # fmt: skip
-        return self._out
+kernels.register_controller(PositionController.dtype, PositionController.kernel)

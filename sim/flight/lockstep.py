@@ -2,27 +2,28 @@
 
 :func:`fly` takes K prepared flights (:class:`Flight`) that share the time steps and the rotor
 and motor model (:func:`sim.flight.runner.simulate_batch` partitions a job list into such
-groups) and advances them together, one control step at a time:
+groups) and advances them together, one control step at a time, with Python paid once per step
+for the whole batch, not per vehicle:
 
-- MuJoCo: one ``MjData`` per vehicle (its own model: payload, platform), stepped by
-  ``mj_step(model, data, nstep)`` in a loop over the vehicles, which also copies each
-  vehicle's state into the batch arrays. One model holding K non-colliding vehicles was
-  measured too (m100, 2-core machine): 2.5-2.7 µs per vehicle-physics-step for K <= 32 against
-  ~3.3 µs for the loop with its copies, but 8.2 µs at K = 128, and a shared model couples the
-  vehicles through one constraint solver (contacts at take-off and landing) and through
-  MuJoCo's reset of the whole ``MjData`` on a bad acceleration; separate ``MjData`` keep every
-  vehicle's physics its own.
-- Everything else is array code over the K vehicles, in the order of the serial runner it
-  replaced: the set-points (:meth:`sim.flight.trajectory.Trajectory.sample_array`, sampled for
-  a block of control steps at a time), wind (constant, or each turbulent vehicle's own
-  :class:`sim.physics.atmosphere.WindField`), air-relative velocity, density at the log rate,
-  the power chain (:meth:`sim.physics.power_chain.PowerChain.step_batch`), the controller
-  (:class:`sim.flight.control.ControllerBatch`), the divergence checks and the external forces.
-- A vehicle that has landed and idled, or failed, leaves the batch at the end of that step
-  (its rows are dropped from every array); no quantity is reduced across vehicles, every
-  operation is elementwise or a fixed-order sum over a vehicle's own rotors, so each flight's
-  result is bit-identical to flying it alone (K = 1), whatever the batch and its position in
-  it (``tests/test_lockstep.py``).
+- MuJoCo: one simulation per vehicle (its own model: payload, platform) in one
+  ``mujoco.batch.Batch``, stepped by one call per control step (``nstep`` physics steps each);
+  the batch's state rows, controls and applied forces are arrays the compiled step reads and
+  writes in place, so there are no per-vehicle copies. MuJoCo states that its batch gives the
+  bits of a loop over one ``MjData`` per simulation, at any thread count (it does here:
+  ``tests/test_lockstep.py``), so every vehicle's physics stays its own. One model holding K
+  non-colliding vehicles was measured before and rejected: it couples the vehicles through one
+  constraint solver and through MuJoCo's reset of the whole ``MjData`` on a bad acceleration.
+- Everything else of a step, for every vehicle, is one compiled call
+  (:func:`sim.flight.kernels.control_step`: wind and Dryden turbulence, air-relative velocity,
+  density at the log rate, the power chain, the in-plane rotor force and body drag, the log
+  row, the divergence checks, the controller and the external force). The set-points are
+  sampled in Python for a block of control steps at a time
+  (:meth:`sim.flight.trajectory.Trajectory.sample_array`), and so are a turbulent flight's
+  random draws (from its own generator, in the order the step consumes them).
+- A vehicle that has landed and idled, or failed, leaves the batch at the end of that step;
+  no quantity is reduced across vehicles, every operation is elementwise or a fixed-order sum
+  over a vehicle's own rotors, so each flight's result is bit-identical to flying it alone
+  (K = 1), whatever the batch and its position in it (``tests/test_lockstep.py``).
 
 Per control step (period ``SimConfig.control_dt_s``), for every vehicle still flying:
 
@@ -62,33 +63,31 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
-import numba
 import numpy as np
 import pandas as pd
+from mujoco import batch as mjbatch
 
-from sim.flight.control import (
-    ControllerBatch,
-    ControllerGains,
-    Mixer,
-    PositionController,
-    cascade_one,
-)
-from sim.flight.mission import IDLE_AFTER, IDLE_BEFORE, LAND, PHASES, TAKEOFF, Mission
+from sim.flight import kernels
+from sim.flight.control import ControllerConfig, ControllerGains, Mixer, PositionController
+from sim.flight.kernels import EXIT_STATUSES, LOG_WIDTH, MAX_OCV_POINTS, VEHICLE_DTYPE
+from sim.flight.mission import PHASES, Mission
 from sim.flight.result import LOG_COLUMNS, N_LOG_COLUMNS, Result, SimConfig
 from sim.flight.status import ExitStatus
-from sim.physics.aero import parasite_drag
 from sim.physics.atmosphere import Environment, WindField
+from sim.physics.battery import TheveninBattery
 from sim.physics.constants import J_PER_WH
-from sim.physics.power_chain import PowerChain, power_chain_key
+from sim.physics.power_chain import MAX_ROTORS, chain_params, power_chain_key
 from sim.vehicle.model import build_model
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = ["Flight", "batch_key", "fly", "prepare"]
 
-REF_BLOCK = 256
-"""Control steps of set-points sampled per vehicle at a time."""
+REF_BLOCK = 512
+"""Control steps of set-points (and turbulence draws) sampled per vehicle at a time."""
 LOG_BLOCK = 512
 """Log rows buffered for the batch before they are handed to the vehicles' own logs."""
+if len(LOG_COLUMNS) != LOG_WIDTH:  # pragma: no cover - the kernel writes LOG_WIDTH columns
+    raise RuntimeError("sim.flight.kernels.LOG_WIDTH must equal len(LOG_COLUMNS)")
 
 
 @dataclass
@@ -124,7 +123,7 @@ def prepare(
     seed: int,
     payload_kg: float,
     cfg: SimConfig,
-    controller: Any,
+    controller: ControllerConfig,
     gain_scale: float,
 ) -> Flight:
     """Build one flight's model, trajectory, controller, wind field and limits."""
@@ -178,308 +177,139 @@ def batch_key(spec: PlatformSpec, cfg: SimConfig) -> tuple:
     return (cfg.physics_dt_s, cfg.control_dt_s, cfg.log_dt_s, cfg.power_dt_s, power_chain_key(spec))
 
 
-# Exit codes of the kernel: 0 = still flying, else 1 + index in _STATUSES.
-_STATUSES: tuple[ExitStatus, ...] = tuple(ExitStatus)
-_C = {st: 1 + n for n, st in enumerate(_STATUSES)}
-C_OK, C_DIV, C_BAT = _C[ExitStatus.OK], _C[ExitStatus.DIVERGED], _C[ExitStatus.BATTERY_DEPLETED]
-C_TILT, C_ALT = _C[ExitStatus.TILT_LIMIT], _C[ExitStatus.ALTITUDE_LIMIT]
-C_TRK, C_WP = _C[ExitStatus.TRACKING_ERROR], _C[ExitStatus.WAYPOINT_MISSED]
-C_GND, C_NOTD = _C[ExitStatus.GROUND_CONTACT], _C[ExitStatus.NO_TOUCHDOWN]
-C_TIME = _C[ExitStatus.TIME_LIMIT]
-
-# Columns of the per-vehicle parameter array P and of the state array S.
-(P_Z0, P_TRACK2, P_WPTOL2, P_COSTILT, P_ZMAX, P_TLIMIT, P_THARD, P_TTRACK, P_LANDTOL,
- P_LANDNEED, P_IDLEAFTER, P_GRACE) = range(12)  # fmt: skip
-(S_MAXERR2, S_LANDTIMER, S_TOUCHT, S_ARMEDT, S_TOUCHX, S_TOUCHY, S_TENDIDLE, S_CTRLON,
- S_KCP, S_ECTRL, S_PPREV) = range(11)  # fmt: skip
-# Columns of the held power-chain output W.
-W_VOLT, W_AMP, W_PEL, W_SHAFT, W_SOC, W_DEP = range(6)
-
-
-@numba.njit(cache=True)
-def _air(q, qv, rm, wind, status, rel, airspeed, vb):
-    """NaN/inf check (-> ``status``), air-relative velocity (world and body), airspeed."""
-    for k in range(q.shape[0]):
-        chk = q[k, 2] + qv[k, 0] + qv[k, 1] + qv[k, 2] + rm[k, 8] + qv[k, 3] + qv[k, 4] + qv[k, 5]
-        if chk * 0.0 != 0.0:  # NaN or inf
-            status[k] = C_DIV
-        rx = qv[k, 0] - wind[k, 0]
-        ry = qv[k, 1] - wind[k, 1]
-        rz = qv[k, 2] - wind[k, 2]
-        rel[k, 0], rel[k, 1], rel[k, 2] = rx, ry, rz
-        airspeed[k] = math.sqrt(rx * rx + ry * ry + rz * rz)
-        r = rm[k]
-        vb[k, 0] = r[0] * rx + r[3] * ry + r[6] * rz
-        vb[k, 1] = r[1] * rx + r[4] * ry + r[7] * rz
-        vb[k, 2] = r[2] * rx + r[5] * ry + r[8] * rz
-
-
-@numba.njit(cache=True)
-def _control(t, cdt, log_now, q, qv, rm, act, ncon, ref, ph_sched, w, rho, wind, airspeed, P, S,
-             cps, ncp, cc, integ, rows, nrot, tmax, yaw0, dx, dy, dz, hx, hy, status, ph_out,
-             ctrl, xfrc, log_row, log_ph):  # fmt: skip
-    """Everything of a control step after the power chain, for each vehicle still flying:
-    log row, termination and divergence checks (in this order), landing detection, the
-    controller (:func:`sim.flight.control.cascade_one`) and the external forces."""
-    for k in range(q.shape[0]):
-        if status[k] != 0:
-            continue
-        x, y, z = q[k, 0], q[k, 1], q[k, 2]
-        vz = qv[k, 2]
-        r = rm[k]
-        z0 = P[k, P_Z0]
-        h = z - z0
-        touched = S[k, S_TOUCHT] == S[k, S_TOUCHT]
-        ph = IDLE_AFTER if touched else ph_sched[k]
-        ph_out[k] = ph
-        if log_now:
-            row = log_row[k]
-            row[0] = t
-            row[1], row[2], row[3] = x, y, h
-            row[4], row[5], row[6] = qv[k, 0], qv[k, 1], vz
-            row[7] = math.atan2(r[7], r[8])
-            row[8] = math.asin(max(-1.0, min(1.0, -r[6])))
-            row[9] = math.atan2(r[3], r[0])
-            row[10] = airspeed[k]
-            row[11], row[12], row[13], row[14] = w[k, W_VOLT], w[k, W_AMP], w[k, W_PEL], w[k, W_SOC]
-            row[15], row[16], row[17] = ref[k, 0], ref[k, 1], ref[k, 2] - z0
-            s = 0.0
-            for j in range(act.shape[1]):
-                s += act[k, j]
-            row[18] = s
-            row[19] = w[k, W_SHAFT]
-            row[20] = rho[k]
-            row[21], row[22], row[23] = wind[k, 0], wind[k, 1], wind[k, 2]
-            log_ph[k] = ph
-        # ---- termination and divergence checks
-        if w[k, W_DEP] != 0.0:
-            status[k] = C_BAT
-            continue
-        if t >= S[k, S_TENDIDLE]:
-            status[k] = C_OK
-            continue
-        if r[8] < P[k, P_COSTILT]:
-            status[k] = C_TILT
-            continue
-        if z > P[k, P_ZMAX]:
-            status[k] = C_ALT
-            continue
-        if ph == IDLE_BEFORE or ph == IDLE_AFTER:
-            if S[k, S_CTRLON] != 0.0:
-                ctrl[k, :] = 0.0
-                S[k, S_CTRLON] = 0.0
-        else:
-            if S[k, S_ARMEDT] != S[k, S_ARMEDT]:
-                S[k, S_ARMEDT] = t
-            if t < P[k, P_TTRACK]:
-                ex = x - ref[k, 0]
-                ey = y - ref[k, 1]
-                ez = z - ref[k, 2]
-                e2 = ex * ex + ey * ey + ez * ez
-                if e2 > S[k, S_MAXERR2]:
-                    S[k, S_MAXERR2] = e2
-                    if e2 > P[k, P_TRACK2]:
-                        status[k] = C_TRK
-                        continue
-            missed = False
-            while True:
-                kc = int(S[k, S_KCP])
-                if kc >= ncp[k] or t < cps[k, kc, 0] - P[k, P_GRACE]:
-                    break
-                d2 = (x - cps[k, kc, 1]) ** 2 + (y - cps[k, kc, 2]) ** 2 + (z - cps[k, kc, 3]) ** 2
-                if d2 <= P[k, P_WPTOL2]:
-                    S[k, S_KCP] = kc + 1
-                elif t > cps[k, kc, 0] + P[k, P_GRACE]:
-                    missed = True
-                    break
-                else:
-                    break
-            if missed:
-                status[k] = C_WP
-                continue
-            on_ground = ncon[k] > 0
-            if on_ground and ph != TAKEOFF and ph != LAND:
-                status[k] = C_GND
-                continue
-            tol = P[k, P_LANDTOL]
-            if ph == LAND and on_ground and -tol < vz < tol:
-                S[k, S_LANDTIMER] += cdt
-                if S[k, S_LANDTIMER] >= P[k, P_LANDNEED]:
-                    S[k, S_TOUCHT] = t
-                    S[k, S_TOUCHX] = x
-                    S[k, S_TOUCHY] = y
-                    S[k, S_TENDIDLE] = t + P[k, P_IDLEAFTER]
-                    ctrl[k, :] = 0.0
-                    S[k, S_CTRLON] = 0.0
-            else:
-                S[k, S_LANDTIMER] = 0.0
-            if S[k, S_TOUCHT] != S[k, S_TOUCHT]:
-                cascade_one(cc[k], integ[k], rows[k], nrot[k], tmax[k], q[k], qv[k], r,
-                            qv[k, 3:6], ref[k], yaw0, not on_ground, ctrl[k])  # fmt: skip
-                S[k, S_CTRLON] = 1.0
-                if ph == LAND and t > P[k, P_TLIMIT]:
-                    status[k] = C_NOTD
-                    continue
-        if t > P[k, P_THARD]:
-            status[k] = C_TIME
-            continue
-        # ---- external aerodynamic forces (world frame, at the CoM): parasite drag + the
-        # rotors' in-plane force (body frame -> world: R h, h = (hx, hy, 0))
-        hxk, hyk, hz = hx[k], hy[k], 0.0
-        xfrc[k, 0] = dx[k] + r[0] * hxk + r[1] * hyk + r[2] * hz
-        xfrc[k, 1] = dy[k] + r[3] * hxk + r[4] * hyk + r[5] * hz
-        xfrc[k, 2] = dz[k] + r[6] * hxk + r[7] * hyk + r[8] * hz
+def _vehicle(f: Flight) -> np.ndarray:
+    """The :data:`sim.flight.kernels.VEHICLE_DTYPE` record of a prepared flight."""
+    v = np.zeros((), dtype=VEHICLE_DTYPE)
+    c, env, traj = f.cfg, f.environment, f.traj
+    v["z0"] = f.vm.ground_clearance_m
+    v["track2"] = c.max_tracking_error_m**2
+    v["wptol2"] = c.waypoint_tolerance_m**2
+    v["cos_tilt"] = f.cos_tilt_lim
+    v["z_max"] = f.z_max
+    v["t_limit"] = f.t_limit
+    v["t_hard"] = f.t_hard
+    v["t_track"] = traj.end_time
+    v["land_tol"] = c.land_detect_speed_ms
+    v["land_need"] = c.land_detect_s - 1e-9
+    v["idle_after"] = f.mission.idle_after_s
+    v["grace"] = c.waypoint_grace_s
+    v["n_checkpoints"] = len(traj.checkpoints)
+    v["drag_area_m2"] = f.spec.drag_coefficient * f.spec.frontal_area_m2
+    v["temperature_c"] = env.temperature_c
+    v["humidity_pct"] = env.relative_humidity_pct
+    v["pressure_pa"] = env.pressure_pa
+    v["elevation_m"] = env.site_elevation_m
+    v["wind_mean"] = env.wind_enu_ms
+    w = f.wind
+    v["sigma_ms"] = w._sigma
+    v["wind_ux"], v["wind_uy"] = w._ux, w._uy
+    v["xu"], (v["xv1"], v["xv2"]), (v["xw1"], v["xw2"]) = w._xu, w._xv, w._xw
+    v["wind"] = w.velocity(0.0, 0.0, 0.0)
+    v["turb_t"] = 0.0
+    bat = TheveninBattery(f.spec.battery, env.temperature_c, c.initial_soc)
+    m = len(bat._xs)
+    if m > MAX_OCV_POINTS:
+        raise ValueError(f"{f.spec.name}: at most {MAX_OCV_POINTS} OCV points, got {m}")
+    v["n_cells"] = float(bat._n)
+    v["ocv_soc"][:m] = bat._xs
+    v["ocv_v"][:m] = bat._ys
+    v["ocv_n"] = m
+    v["r0"], v["r1"], v["tau"] = bat._r0, bat._r1, bat._tau
+    v["capacity_as"], v["cutoff_v"] = bat._cap_as, bat._cutoff_v
+    v["soc"], v["v_rc"] = bat.soc, bat.v_rc
+    v["avionics_w"] = f.spec.avionics_power_w
+    v["inflow_guess"] = 1.0
+    v["rho"] = env.density(0.0)
+    for name in ("touch_t", "armed_t", "touch_x", "touch_y", "p_prev"):
+        v[name] = math.nan
+    v["t_end_idle"] = math.inf
+    return v
 
 
 class _Batch:
-    """The per-vehicle arrays of the flights still flying (row k = vehicle k)."""
+    """The flights of one lockstep batch: MuJoCo's batch and the per-vehicle records."""
 
     def __init__(self, flights: list[Flight]) -> None:
         k = len(flights)
-        self.ids = np.arange(k)
         self.flights = list(flights)
-        n = flights[0].spec.n_rotors
-        P = np.empty((k, 12))
+        f0 = flights[0]
+        self.body = f0.vm.body_id
+        self.nsub = f0.nsub
+        self.mj = mjbatch.Batch(f0.vm.model, k, nthread=1)
+        self.mj.set_models([f.vm.model for f in flights])
+        integration = mujoco.mjtState.mjSTATE_INTEGRATION
         for j, f in enumerate(flights):
-            c = f.cfg
-            P[j] = (
-                f.vm.ground_clearance_m, c.max_tracking_error_m**2, c.waypoint_tolerance_m**2,
-                f.cos_tilt_lim, f.z_max, f.t_limit, f.t_hard, f.traj.end_time,
-                c.land_detect_speed_ms, c.land_detect_s - 1e-9, f.mission.idle_after_s,
-                c.waypoint_grace_s,
-            )  # fmt: skip
-        self.P = P
-        S = np.zeros((k, 11))
-        S[:, [S_TOUCHT, S_ARMEDT, S_TOUCHX, S_TOUCHY, S_PPREV]] = math.nan
-        S[:, S_TENDIDLE] = math.inf
-        self.S = S
-        ncp = max(len(f.traj.checkpoints) for f in flights)
-        self.cps = np.zeros((k, max(ncp, 1), 4))
-        self.ncp = np.zeros(k, dtype=np.int64)
+            mujoco.mj_getState(f.vm.model, f.data, self.mj.state[j], integration)
+        self.qpos, self.qvel = self.mj.bind("qpos"), self.mj.bind("qvel")
+        self.act, self.ctrl = self.mj.bind("act"), self.mj.bind("ctrl")
+        self.xfrc = self.mj.bind("xfrc_applied")
+        self._xmat, self._ncon = self.mj.bind("xmat"), self.mj.bind("ncon")  # from the 1st step
+        # derived fields are MuJoCo's outputs from the first step on; before it, the flights'
+        # own (after their mj_forward), read-only like the batch's
+        self.xmat = np.stack([f.data.xmat for f in flights])
+        self.ncon = np.array([f.data.ncon for f in flights], dtype=np.int32)
+        for a in (self.xmat, self.ncon):
+            a.flags.writeable = False
+        self.V = np.stack([_vehicle(f) for f in flights])
+        self.C = np.stack([f.ctl.record() for f in flights])
+        self.chain = chain_params(f0.spec)
+        ncp = max(max(len(f.traj.checkpoints) for f in flights), 1)
+        self.cps = np.zeros((k, ncp, 4))
         for j, f in enumerate(flights):
             for c, (tc, pc, _) in enumerate(f.traj.checkpoints):
                 self.cps[j, c] = (tc, pc[0], pc[1], pc[2])
-            self.ncp[j] = len(f.traj.checkpoints)
-        self.drag_area = np.array([f.spec.drag_coefficient * f.spec.frontal_area_m2
-                                   for f in flights])  # fmt: skip
-        self.rho = np.array([f.environment.density(0.0) for f in flights])
-        self.wind = np.array([f.wind.velocity(0.0, 0.0, 0.0) for f in flights], dtype=float)
-        self.airspeed = np.zeros(k)
-        self.W = np.zeros((k, 6))  # the power chain's output, held between its steps
-        self.wall = np.zeros(k)
-        self.status = np.zeros(k, dtype=np.int64)  # per-step scratch
-        self.rel = np.empty((k, 3))
-        self.vb = np.empty((k, 3))
-        self.ph_now = np.empty(k, dtype=np.int64)
-        # MuJoCo state copies and commands
-        self.q = np.empty((k, 7))
-        self.qv = np.empty((k, 6))
-        self.act = np.empty((k, n))
-        self.rm = np.empty((k, 9))
-        self.ncon = np.zeros(k, dtype=np.int64)
-        self.ctrl = np.zeros((k, n))
-        self.xfrc = np.zeros((k, 3))
-        self.ref = np.empty((REF_BLOCK, k, 9))
-        self.ph = np.empty((REF_BLOCK, k), dtype=np.int64)
+        self.ref = np.zeros((REF_BLOCK, k, 9))
+        self.ph = np.zeros((REF_BLOCK, k), dtype=np.int64)
+        self.normals = np.zeros((REF_BLOCK, k, 5))
+        self.turbulent = [j for j, f in enumerate(flights) if f.wind._sigma > 0.0]
         self.log = np.empty((LOG_BLOCK, k, N_LOG_COLUMNS))
         self.log_ph = np.empty((LOG_BLOCK, k), dtype=np.int64)
-        self.ctl = ControllerBatch([f.ctl for f in flights])
-        self.pc = PowerChain.batch(
-            [f.spec for f in flights],
-            [f.environment for f in flights],
-            [f.cfg.initial_soc for f in flights],
-        )
-        self.turbulent = [j for j, f in enumerate(flights) if f.environment.turbulence_sigma_ms > 0]
-        self._views()
-        for j in range(k):
-            self._read(j)
+        self.work = np.zeros((MAX_ROTORS + 3, MAX_ROTORS))
+        self.active = np.arange(k, dtype=np.int32)
+        self.wall = np.zeros(k)
+        self._first = True
 
-    def _views(self) -> None:
-        """Per vehicle: its model and data, MuJoCo's arrays and the batch arrays' rows."""
-        self.io = [
-            (
-                f.vm.model,
-                f.data,
-                f.nsub,
-                f.data.ctrl,
-                f.data.xfrc_applied[f.vm.body_id][:3],
-                f.data.qpos,
-                f.data.qvel,
-                f.data.act,
-                f.data.xmat[f.vm.body_id],
-                self.ctrl[j],
-                self.xfrc[j],
-                self.q[j],
-                self.qv[j],
-                self.act[j],
-                self.rm[j],
-            )
-            for j, f in enumerate(self.flights)
-        ]
-
-    def _read(self, j: int) -> None:
-        _, d, _, _, _, qpos, qvel, act, xmat, _, _, q, qv, a, rm = self.io[j]
-        q[:] = qpos
-        qv[:] = qvel
-        a[:] = act
-        rm[:] = xmat
-        self.ncon[j] = d.ncon
+    def sample(self, i: int, cdt: float) -> None:
+        """Set-points (and turbulence draws) of the control steps ``i .. i + REF_BLOCK - 1``."""
+        ts = np.arange(i, i + REF_BLOCK) * cdt
+        for j in self.active.tolist():
+            self.ref[:, j], self.ph[:, j] = self.flights[j].traj.sample_array(ts)
+        first = 1 if i == 0 else 0  # the step at t = 0 advances no turbulence
+        for j in self.turbulent:
+            if self.V[j]["status"] == 0:
+                rng = self.flights[j].wind._rng
+                self.normals[first:, j] = rng.standard_normal((REF_BLOCK - first, 5))
 
     def step_physics(self) -> None:
-        """Commands -> MuJoCo, ``nsub`` physics steps per vehicle, state -> arrays."""
-        step = mujoco.mj_step
-        ncon = self.ncon
-        for j, (model, d, nsub, c, xf, qpos, qvel, act, xmat, cj, xj, q, qv, a, rm) in enumerate(
-            self.io
-        ):
-            c[:] = cj
-            xf[:] = xj
-            step(model, d, nsub)
-            q[:] = qpos
-            qv[:] = qvel
-            a[:] = act
-            rm[:] = xmat
-            ncon[j] = d.ncon
-
-    _ROWS = ("ids", "P", "S", "cps", "ncp", "drag_area", "rho", "wind", "airspeed", "W", "wall",
-             "status", "rel", "vb", "ph_now", "q", "qv", "act", "rm", "ncon", "ctrl",
-             "xfrc")  # fmt: skip
-
-    def select(self, keep: np.ndarray) -> None:
-        """Keep the vehicles ``keep`` (boolean mask) in every array."""
-        idx = np.flatnonzero(keep)
-        for name in self._ROWS:
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[idx]))
-        for name in ("ref", "ph", "log", "log_ph"):
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[:, idx]))
-        self.flights = [self.flights[i] for i in idx]
-        pos = {int(i): p for p, i in enumerate(idx)}
-        self.turbulent = [pos[j] for j in self.turbulent if j in pos]
-        self.ctl.select(idx)
-        self.pc.select(idx)
-        self._views()
+        """``nsub`` physics steps of every vehicle still flying (one call for all)."""
+        ids = None if len(self.active) == len(self.flights) else self.active
+        self.mj.step(ids, self.nsub)
+        if self._first:
+            self.xmat, self.ncon = self._xmat, self._ncon
+            self._first = False
 
 
 def _reason(b: _Batch, j: int, st: ExitStatus, t: float, ph: int) -> str:
     """The words (``Result.reason``) of vehicle ``j``'s end with status ``st`` at time ``t``."""
     f = b.flights[j]
     cfg = f.cfg
-    x, y, z = (float(c) for c in b.q[j, 0:3])
-    h = z - float(b.P[j, P_Z0])
+    v = b.V[j]
+    x, y, z = (float(c) for c in b.qpos[j, 0:3])
+    h = z - float(v["z0"])
     if st is ExitStatus.DIVERGED:
         return f"state diverged (NaN/inf) at t={t:.2f} s"
     if st is ExitStatus.BATTERY_DEPLETED:
-        return f"battery depleted at t={t:.1f} s (soc={float(b.W[j, W_SOC]):.3f})"
+        return f"battery depleted at t={t:.1f} s (soc={float(v['soc']):.3f})"
     if st is ExitStatus.TILT_LIMIT:
-        tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(b.rm[j, 8])))))
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(b.xmat[j, b.body, 8])))))
         return f"tilt {tilt:.0f} deg beyond the divergence limit at t={t:.2f} s"
     if st is ExitStatus.ALTITUDE_LIMIT:
         return f"height {h:.1f} m above the altitude limit at t={t:.2f} s"
     if st is ExitStatus.TRACKING_ERROR:
-        e = math.sqrt(float(b.S[j, S_MAXERR2]))
+        e = math.sqrt(float(v["max_err2"]))
         return f"tracking error {e:.1f} m exceeds {cfg.max_tracking_error_m:g} m at t={t:.2f} s"
     if st is ExitStatus.WAYPOINT_MISSED:
-        kc = int(b.S[j, S_KCP])
+        kc = int(v["checkpoint"])
         tc, cp, label = f.traj.checkpoints[kc]
         d2 = (x - cp[0]) ** 2 + (y - cp[1]) ** 2 + (z - cp[2]) ** 2
         return (
@@ -494,7 +324,7 @@ def _reason(b: _Batch, j: int, st: ExitStatus, t: float, ph: int) -> str:
             f"set-point reached the ground (height {h:.2f} m)"
         )
     if st is ExitStatus.TIME_LIMIT:
-        return f"simulated-time limit {float(b.P[j, P_THARD]):.0f} s reached"
+        return f"simulated-time limit {float(v['t_hard']):.0f} s reached"
     return "ok"
 
 
@@ -505,6 +335,7 @@ def fly(flights: list[Flight]) -> list[Result]:
     keys = {batch_key(f.spec, f.cfg) for f in flights}
     if len(keys) != 1:
         raise ValueError("fly: the flights of one batch must share time steps and rotor model")
+    step = kernels.compiled_step()
     f0 = flights[0]
     cdt = f0.cfg.control_dt_s
     log_every, power_every = f0.log_every, f0.power_every
@@ -513,79 +344,54 @@ def fly(flights: list[Flight]) -> list[Result]:
     results: list[Result | None] = [None] * len(flights)
     jl = 0  # rows in the log block
     i = 0
+    share = 0.0  # each vehicle's share of the wall time so far (summed per step / vehicles)
+    start = np.zeros(len(flights))
     wall_prev = time.perf_counter()
     with np.errstate(all="ignore"):  # a diverged vehicle's NaNs are discarded with it
         while True:
             t = i * cdt
-            k = len(b.ids)
             blk = i % REF_BLOCK
             if blk == 0:
-                ts = np.arange(i, i + REF_BLOCK) * cdt
-                for j, f in enumerate(b.flights):
-                    b.ref[:, j], b.ph[:, j] = f.traj.sample_array(ts)
-            for j in b.turbulent:
-                h = float(b.q[j, 2] - b.P[j, P_Z0])
-                b.wind[j] = b.flights[j].wind.velocity(t, h, float(b.airspeed[j]))
-            status, rel, vb, ph_now = b.status, b.rel, b.vb, b.ph_now
-            status[:] = 0
-            _air(b.q, b.qv, b.rm, b.wind, status, rel, b.airspeed, vb)
+                b.sample(i, cdt)
             log_now = i % log_every == 0
-            if log_now:  # density at the log rate: it changes by ~1e-4 per metre of height
-                h = b.q[:, 2] - b.P[:, P_Z0]
-                hp = np.where(h > 0.0, h, 0.0).tolist()
-                envs = [f.environment for f in b.flights]
-                b.rho = np.array([e.density(hj) for e, hj in zip(envs, hp, strict=True)])
-            if i % power_every == 0:
-                ps = b.pc.step_batch(b.act, vb, b.rho, pdt)
-                p_el = ps.electrical_power_w
-                if i > 0:
-                    b.S[:, S_ECTRL] += 0.5 * (p_el + b.S[:, S_PPREV]) * pdt
-                b.S[:, S_PPREV] = p_el
-                W = b.W
-                W[:, W_VOLT], W[:, W_AMP], W[:, W_PEL] = ps.voltage_v, ps.current_a, p_el
-                W[:, W_SHAFT], W[:, W_SOC], W[:, W_DEP] = ps.shaft_power_w, ps.soc, ps.depleted
-            hx, hy = b.pc.inplane_force_batch(b.act, vb, b.rho)
-            dx, dy, dz = parasite_drag(rel[:, 0], rel[:, 1], rel[:, 2], b.rho, b.drag_area)
             if log_now and jl == LOG_BLOCK:
-                _flush(b, jl, np.ones(k, dtype=bool))
+                _flush(b, jl, b.active)
                 jl = 0
             lj = jl if log_now else 0  # the row the kernel writes (only when log_now)
-            c = b.ctl
-            _control(
-                t, cdt, log_now, b.q, b.qv, b.rm, b.act, b.ncon, b.ref[blk], b.ph[blk], b.W,
-                b.rho, b.wind, b.airspeed, b.P, b.S, b.cps, b.ncp, c.constants, c.integrals,
-                c.rows, c.n_rotors, c.tmax, 0.0, dx, dy, dz, hx, hy, status, ph_now, b.ctrl, b.xfrc,
-                b.log[lj], b.log_ph[lj],
+            stopped = step(
+                t, cdt, log_now, i % power_every == 0, pdt, b.active, b.V, b.C, b.chain,
+                b.qpos, b.qvel, b.xmat, b.act, b.ncon, b.body, b.ctrl, b.xfrc, b.ref[blk],
+                b.ph[blk], b.normals[blk], b.cps, b.log[lj], b.log_ph[lj], b.work,
             )  # fmt: skip
-            unlogged = status == C_DIV  # a diverged vehicle logs nothing at this step
             if log_now:
                 jl += 1
             now = time.perf_counter()
-            b.wall += (now - wall_prev) / k
+            share += (now - wall_prev) / len(b.active)
             wall_prev = now
-            fin = status != 0
-            if fin.any():
-                _flush(b, jl, fin, unlogged if log_now else None)
-                for j in np.flatnonzero(fin):
-                    st = _STATUSES[status[j] - 1]
-                    msg = _reason(b, int(j), st, t, int(ph_now[j]))
-                    results[int(b.ids[j])] = _result(b, int(j), i, t, st, msg)
-                b.select(~fin)
-                if not len(b.ids):
+            if stopped:
+                status = b.V["status"]
+                fin = b.active[status[b.active] != 0]
+                for j in fin.tolist():
+                    b.wall[j] = share - start[j]
+                    unlogged = log_now and status[j] == kernels.C_DIV
+                    _flush(b, jl - (1 if unlogged else 0), np.array([j]))
+                    st = EXIT_STATUSES[status[j] - 1]
+                    msg = _reason(b, j, st, t, int(b.V[j]["phase"]))
+                    results[j] = _result(b, j, i, t, st, msg)
+                b.active = b.active[status[b.active] == 0]
+                if not len(b.active):
                     break
             b.step_physics()
             now = time.perf_counter()
-            b.wall += (now - wall_prev) / len(b.ids)
+            share += (now - wall_prev) / len(b.active)
             wall_prev = now
             i += 1
     return results  # type: ignore[return-value]
 
 
-def _flush(b: _Batch, jl: int, which: np.ndarray, unlogged: np.ndarray | None = None) -> None:
-    """Hand the first ``jl`` buffered log rows to the logs of the vehicles ``which``
-    (without the last row for those ``unlogged``)."""
-    for j in np.flatnonzero(which):
-        n = jl - (1 if unlogged is not None and unlogged[j] else 0)
+def _flush(b: _Batch, n: int, which: np.ndarray) -> None:
+    """Hand the first ``n`` buffered log rows to the logs of the vehicles ``which``."""
+    for j in which.tolist():
         f = b.flights[j]
         f.logs.append(b.log[:n, j].copy())
         f.phases.append(b.log_ph[:n, j].copy())
@@ -594,10 +400,10 @@ def _flush(b: _Batch, jl: int, which: np.ndarray, unlogged: np.ndarray | None = 
 def _result(b: _Batch, j: int, i: int, t: float, status: ExitStatus, reason: str) -> Result:
     """The :class:`Result` of vehicle ``j``, finished at control step ``i`` (time ``t``)."""
     f = b.flights[j]
-    x, y = float(b.q[j, 0]), float(b.q[j, 1])
-    S = b.S[j]
-    td = float(S[S_TOUCHT])
-    armed = float(S[S_ARMEDT])
+    x, y = float(b.qpos[j, 0]), float(b.qpos[j, 1])
+    v = b.V[j]
+    td = float(v["touch_t"])
+    armed = float(v["armed_t"])
     flown = {
         "control_steps": float(i),
         "physics_steps": float(i * f.nsub),
@@ -611,9 +417,9 @@ def _result(b: _Batch, j: int, i: int, t: float, status: ExitStatus, reason: str
     f.logs, f.phases = [], []
     return assemble(
         f.spec, f.payload_kg, f.seed, status, reason, log, phases,
-        float(S[S_ECTRL]) / J_PER_WH,
-        math.hypot(float(S[S_TOUCHX]) - gx, float(S[S_TOUCHY]) - gy),
-        math.sqrt(float(S[S_MAXERR2])), t_stop - armed if armed == armed else 0.0,
+        float(v["e_ctrl"]) / J_PER_WH,
+        math.hypot(float(v["touch_x"]) - gx, float(v["touch_y"]) - gy),
+        math.sqrt(float(v["max_err2"])), t_stop - armed if armed == armed else 0.0,
         float(b.wall[j]), flown,
     )  # fmt: skip
 

@@ -47,8 +47,9 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
+
+from sim.physics.jit import elementwise, kernel, scalar_form
 
 __all__ = [
     "H_FORCE_PROFILE_K",
@@ -92,17 +93,15 @@ VRS_INPLANE_FULL = 0.65
 VRS_INPLANE_LIMIT = 1.2
 _NEWTON_TOL = 1e-10
 _NEWTON_MAXIT = 60
-_SIG = ["float64(float64)"]
-_SIG3 = ["float64(float64, float64, float64)"]
 
-# The inflow solve is compiled (numba) element kernels: each element runs its own bracketed
+# The inflow solve is scalar kernels (sim.physics.jit): each element runs its own bracketed
 # Newton iteration and stops on its own criterion, so an element's result never depends on the
-# other elements of an array (and equals the scalar result bit for bit). As numpy ufuncs they
-# accept floats or arrays of any shape and broadcast; on a vehicle's 4-8 rotors a call costs
-# ~1 us, where numpy element-wise code with per-element convergence masks cost ~50 us.
+# other elements of an array. The array forms below broadcast like numpy ufuncs; compiled, a
+# vehicle's 4-8 rotors cost ~1 us, where numpy element-wise code with per-element convergence
+# masks cost ~50 us; interpreted (a planner answer) ~1 us per element.
 
 
-@numba.njit(cache=True)
+@kernel
 def _glauert(x: float, m: float, guess: float) -> float:
     m = abs(m)
     m2 = m * m
@@ -144,7 +143,7 @@ def _glauert(x: float, m: float, guess: float) -> float:
     return r
 
 
-@numba.njit(cache=True)
+@kernel
 def _vrs_empirical(x: float) -> float:
     k0, k1, k2, k3, k4 = VRS_COEFFS
     return (k0 + x * (k1 + x * (k2 + x * (k3 + x * k4)))) / k0
@@ -154,20 +153,20 @@ def _vrs_empirical(x: float) -> float:
 _VRS_END_CORRECTION = (_vrs_empirical(-2.0) - 1.0) / -2.0
 
 
-@numba.njit(cache=True)
+@kernel
 def _axial_descent(x: float) -> float:
     if x <= -2.0:
         return -0.5 * x - math.sqrt(0.25 * x * x - 1.0)
     return _vrs_empirical(x) - _VRS_END_CORRECTION * x
 
 
-@numba.njit(cache=True)
+@kernel
 def _level_flight(m: float) -> float:
     m2 = m * m
     return math.sqrt(0.5 * (math.sqrt(m2 * m2 + 4.0) - m2))
 
 
-@numba.njit(cache=True)
+@kernel
 def _descent_weight(m: float) -> float:
     if m <= VRS_INPLANE_FULL:
         return 1.0
@@ -177,7 +176,7 @@ def _descent_weight(m: float) -> float:
     return s * s * (3.0 - 2.0 * s)
 
 
-@numba.njit(cache=True)
+@kernel
 def _ratio(x: float, m: float, guess: float) -> float:
     m = abs(m)
     if x >= 0.0:
@@ -191,24 +190,29 @@ def _ratio(x: float, m: float, guess: float) -> float:
     return w * r_d + (1.0 - w) * _glauert(x, m, guess)
 
 
-_glauert_ufunc = numba.vectorize(_SIG3, cache=True)(_glauert)
-_ratio_ufunc = numba.vectorize(_SIG3, cache=True)(_ratio)
-vrs_empirical_ratio = numba.vectorize(_SIG, cache=True)(_vrs_empirical)
-vrs_empirical_ratio.__doc__ = (
-    "Leishman's axial-descent fit divided by its kappa: ideal-equivalent v_i/v_h, -2<=x<=0."
+_glauert_ufunc = elementwise(_glauert, 3)
+_ratio_ufunc = elementwise(_ratio, 3)
+vrs_empirical_ratio = elementwise(
+    _vrs_empirical,
+    1,
+    "Leishman's axial-descent fit divided by its kappa: ideal-equivalent v_i/v_h, -2<=x<=0.",
 )
-axial_descent_ratio = numba.vectorize(_SIG, cache=True)(_axial_descent)
-axial_descent_ratio.__doc__ = (
-    "Induced velocity ratio in pure axial descent (x <= 0): corrected fit, then windmill."
+axial_descent_ratio = elementwise(
+    _axial_descent,
+    1,
+    "Induced velocity ratio in pure axial descent (x <= 0): corrected fit, then windmill.",
 )
-level_flight_ratio = numba.vectorize(_SIG, cache=True)(_level_flight)
-level_flight_ratio.__doc__ = (
-    "Glauert ratio at zero axial velocity, closed form: r^2 = (sqrt(m^4 + 4) - m^2) / 2."
+level_flight_ratio = elementwise(
+    _level_flight,
+    1,
+    "Glauert ratio at zero axial velocity, closed form: r^2 = (sqrt(m^4 + 4) - m^2) / 2.",
 )
-descent_weight = numba.vectorize(_SIG, cache=True)(_descent_weight)
-descent_weight.__doc__ = "Weight of the empirical descent curve versus pure Glauert at ``m``."
+descent_weight = elementwise(
+    _descent_weight, 1, "Weight of the empirical descent curve versus pure Glauert at ``m``."
+)
 
 
+@kernel
 def hover_induced_velocity(thrust_n, rho, disc_area_m2):
     """Ideal hover induced velocity v_h = sqrt(T / (2 rho A)) (m/s); 0 where T <= 0."""
     return np.sqrt(np.maximum(thrust_n, 0.0) / (2.0 * rho * disc_area_m2))
@@ -233,6 +237,9 @@ def induced_velocity_ratio(x, m, guess=0.0):
     return _ratio_ufunc(x, m, guess)
 
 
+scalar_form(induced_velocity_ratio, _ratio)
+
+
 def induced_velocity(thrust_n, v_inplane_ms, v_axial_ms, rho, disc_area_m2, guess=0.0):
     """Ideal induced velocity (m/s) of one rotor in forward flight / climb / descent."""
     vh = hover_induced_velocity(thrust_n, rho, disc_area_m2)
@@ -249,6 +256,7 @@ def induced_power(thrust_n, v_inplane_ms, v_axial_ms, rho, disc_area_m2, kappa):
     return np.where(vh > 0.0, kappa * thrust_n * r * vh, 0.0)[()]
 
 
+@kernel
 def tip_speed_from_thrust(thrust_n, rho, disc_area_m2, thrust_coefficient):
     """Blade tip speed Omega R = sqrt(T / (C_T rho A)) (m/s) for a constant thrust coefficient."""
     return np.sqrt(np.maximum(thrust_n, 0.0) / (thrust_coefficient * rho * disc_area_m2))
@@ -261,6 +269,7 @@ def advance_ratio(v_inplane_ms, tip_speed_ms):
         return np.where(tip > 0.0, v_inplane_ms / tip, 0.0)[()]
 
 
+@kernel
 def profile_power(rho, disc_area_m2, tip_speed_ms, solidity, blade_cd0, mu, k):
     """Profile power sigma Cd0/8 rho A (Omega R)^3 (1 + K mu^2) (W).
 
@@ -271,6 +280,7 @@ def profile_power(rho, disc_area_m2, tip_speed_ms, solidity, blade_cd0, mu, k):
     return c * tip_speed_ms * tip_speed_ms * tip_speed_ms * (1.0 + k * mu * mu)
 
 
+@kernel
 def parasite_drag(vx, vy, vz, rho, drag_area_m2):
     """Body parasite drag -1/2 rho Cd A |v| v (N) by components (v relative to the air)."""
     k = -0.5 * drag_area_m2 * rho * np.sqrt(vx * vx + vy * vy + vz * vz)
@@ -285,6 +295,7 @@ def parasite_drag_force(v_air_world, rho, cd, area):
     return np.stack(parasite_drag(v[..., 0], v[..., 1], v[..., 2], rho, cd * area), axis=-1)
 
 
+@kernel
 def inplane_force_coefficient(solidity, blade_cd0, thrust_coefficient, rotor_drag_coefficient):
     """c in the in-plane rotor force H = c T mu (dimensionless), against the in-plane airflow.
 
@@ -299,23 +310,42 @@ def inplane_force_coefficient(solidity, blade_cd0, thrust_coefficient, rotor_dra
     return solidity * blade_cd0 / (4.0 * thrust_coefficient) + rotor_drag_coefficient
 
 
+@kernel
 def rotor_inplane_force(thrust_n, tip_speed_ms, v_inplane_x, v_inplane_y, coefficient):
     """In-plane force of rotors (N, body axes): ``-c T / (Omega R) (v_x, v_y)``.
 
     ``v_inplane_*`` are the in-plane components of the vehicle's air-relative velocity; the force
     opposes them. Linear in ``T / (Omega R)``, so a vehicle's total is this function of the sum of
-    that ratio over its rotors. Zero for a stopped rotor.
+    that ratio over its rotors. Zero for a stopped rotor (tip speed 0).
     """
-    tip = np.asarray(tip_speed_ms, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        k = np.where(tip > 0.0, -coefficient * np.asarray(thrust_n, dtype=float) / tip, 0.0)
-    return (k * v_inplane_x)[()], (k * v_inplane_y)[()]
+    k = -coefficient * thrust_n * (tip_speed_ms > 0.0) / np.maximum(tip_speed_ms, 1e-300)
+    return k * v_inplane_x, k * v_inplane_y
 
 
-def disc_overlap(d_over_r):
-    """Area fraction two equal discs share when their centres are ``d`` apart (d in radii)."""
-    d = np.clip(np.abs(np.asarray(d_over_r, dtype=float)), 0.0, 2.0)
-    return ((2.0 * np.arccos(0.5 * d) - 0.5 * d * np.sqrt(4.0 - d * d)) / np.pi)[()]
+@kernel
+def _disc_overlap(d_over_r: float) -> float:
+    d = min(abs(d_over_r), 2.0)
+    return (2.0 * math.acos(0.5 * d) - 0.5 * d * math.sqrt(4.0 - d * d)) / math.pi
+
+
+disc_overlap = elementwise(
+    _disc_overlap,
+    1,
+    "Area fraction two equal discs share when their centres are ``d`` apart (d in radii).",
+)
+
+
+@kernel
+def _wake_pair(dx: float, dy: float, ux: float, uy: float, radius_m: float) -> float:
+    """Share of a rotor's disc at ``(dx, dy)`` from another rotor in that rotor's wake lane, for
+    the unit in-plane flow direction ``(ux, uy)`` (:func:`wake_alignment`)."""
+    behind = -(dx * ux + dy * uy) / radius_m  # > 0: downstream
+    lateral = abs(dx * uy - dy * ux) / radius_m
+    s = min(max(behind, 0.0), 1.0)
+    return s * s * (3.0 - 2.0 * s) * _disc_overlap(lateral)
+
+
+_wake_pair_ufunc = elementwise(_wake_pair, 5)
 
 
 def wake_alignment(rotor_xy, flow_dir_xy, radius_m):
@@ -333,33 +363,58 @@ def wake_alignment(rotor_xy, flow_dir_xy, radius_m):
     d = p[None, :, :] - p[:, None, :]  # d[i, j] = p_j - p_i
     ux = u[..., 0][..., None, None]
     uy = u[..., 1][..., None, None]
-    behind = -(d[..., 0] * ux + d[..., 1] * uy) / radius_m  # > 0: j downstream of i
-    lateral = np.abs(d[..., 0] * uy - d[..., 1] * ux) / radius_m
-    s = np.clip(behind, 0.0, 1.0)
-    return s * s * (3.0 - 2.0 * s) * disc_overlap(lateral)
+    return _wake_pair_ufunc(d[..., 0], d[..., 1], ux, uy, radius_m)
 
 
-def wake_skew_sin2(v_inplane_ms, induced_velocity_ms, v_axial_ms):
+@kernel
+def _wake_skew_sin2(v_inplane_ms: float, induced_velocity_ms: float, v_axial_ms: float) -> float:
+    lam = induced_velocity_ms + v_axial_ms
+    vin2 = v_inplane_ms * v_inplane_ms
+    if vin2 > 0.0:
+        return vin2 / (vin2 + lam * lam)
+    return 0.0
+
+
+wake_skew_sin2 = elementwise(
+    _wake_skew_sin2,
+    3,
     """sin^2 of a rotor's wake skew angle chi, tan(chi) = V_inplane / (v_i + V_axial).
 
     0 in hover (the wake goes straight down), towards 1 in fast edgewise flight (the wake
     streams back in the rotor plane); ``v_axial`` > 0 is climb (air entering from above).
+    """,
+)
+
+
+@kernel
+def wake_inflow(j, induced_velocity_ms, skew_sin2, alignment, strength):
+    """Extra inflow (m/s) rotor ``j`` meets in the wakes of the rotors upstream of it.
+
+    ``dv_j = strength * sum_i a_ij sin^2(chi_i) v_i,i`` over the vehicle's rotors (1-D arrays
+    ``induced_velocity_ms`` and ``skew_sin2`` of length n, ``alignment`` (n, n) from
+    :func:`wake_alignment`), summed in rotor order. A rotor in the far, fully developed wake of
+    another would meet twice that rotor's induced velocity (momentum theory), so ``strength``
+    is at most 2; in the far-field limit this reproduces Munk's stagger theorem for rotors in
+    tandem. The skew factor makes it vanish in hover, where the wakes go straight down.
+    Reasoned model: the strength is calibrated on real flights, not taken from a measurement.
     """
-    lam = np.asarray(induced_velocity_ms, dtype=float) + v_axial_ms
-    vin2 = np.asarray(v_inplane_ms, dtype=float) ** 2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(vin2 > 0.0, vin2 / (vin2 + lam * lam), 0.0)[()]
+    acc = 0.0
+    for i in range(induced_velocity_ms.shape[0]):
+        acc += alignment[i, j] * (skew_sin2[i] * induced_velocity_ms[i])
+    return strength * acc
 
 
 def wake_interference_velocity(induced_velocity_ms, skew_sin2, alignment, strength):
-    """Extra inflow (m/s) each rotor meets in the wakes of the rotors upstream of it.
-
-    ``dv_j = strength * sum_i a_ij sin^2(chi_i) v_i,i`` with ``a`` from :func:`wake_alignment`
-    (arrays ``(..., n)`` and ``(..., n, n)``). A rotor in the far, fully developed wake of another
-    would meet twice that rotor's induced velocity (momentum theory), so ``strength`` is at most
-    2; in the far-field limit this reproduces Munk's stagger theorem for rotors in tandem. The
-    skew factor makes it vanish in hover, where the wakes go straight down. Reasoned model: the
-    strength is calibrated on real flights, not taken from a measurement.
-    """
-    w = np.asarray(skew_sin2, dtype=float) * np.asarray(induced_velocity_ms, dtype=float)
-    return (strength * np.einsum("...ij,...i->...j", alignment, w))[()]
+    """:func:`wake_inflow` of every rotor, over leading axes: arrays ``(..., n)`` and
+    ``(..., n, n)``; returns ``(..., n)``."""
+    vi, s2, a = np.broadcast_arrays(
+        np.asarray(induced_velocity_ms, dtype=float)[..., None],
+        np.asarray(skew_sin2, dtype=float)[..., None],
+        np.asarray(alignment, dtype=float),
+    )
+    vi, s2 = vi[..., 0], s2[..., 0]
+    out = np.empty(vi.shape)
+    for idx in np.ndindex(vi.shape[:-1]):
+        for j in range(vi.shape[-1]):
+            out[(*idx, j)] = wake_inflow(j, vi[idx], s2[idx], a[idx], strength)
+    return out[()]

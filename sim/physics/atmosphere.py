@@ -13,11 +13,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.physics.constants import KELVIN_OFFSET, STANDARD_PRESSURE_PA
+from sim.physics.jit import kernel
 
 __all__ = [
     "DRY_AIR_GAS_CONSTANT",
     "Environment",
     "WindField",
+    "air_density",
+    "dryden_advance",
+    "dryden_output",
     "moist_air_density",
     "pressure_at_altitude",
     "saturation_vapour_pressure",
@@ -43,6 +47,7 @@ DRYDEN_MAX_HEIGHT_FT = 1000.0
 DRYDEN_MIN_AIRSPEED_MS = 1.0
 
 
+@kernel
 def saturation_vapour_pressure(temperature_c: float) -> float:
     """Saturation vapour pressure over water (Pa): 611.2 exp(17.67 T / (T + 243.5))."""
     return MAGNUS_E0_PA * math.exp(MAGNUS_A * temperature_c / (temperature_c + MAGNUS_B_C))
@@ -59,6 +64,11 @@ def moist_air_density(
         ValueError: temperature below -100 C or above 60 C, RH outside [0, 100], or
             non-positive pressure.
     """
+    _check_air(temperature_c, relative_humidity_pct, pressure_pa)
+    return _moist_air_density(temperature_c, relative_humidity_pct, pressure_pa)
+
+
+def _check_air(temperature_c: float, relative_humidity_pct: float, pressure_pa: float) -> None:
     if not (-100.0 <= temperature_c <= 60.0):
         raise ValueError(f"temperature_c must be in [-100, 60] C, got {temperature_c!r}")
     if not (0.0 <= relative_humidity_pct <= 100.0):
@@ -67,6 +77,10 @@ def moist_air_density(
         )
     if not pressure_pa > 0.0:
         raise ValueError(f"pressure_pa must be positive, got {pressure_pa!r}")
+
+
+@kernel
+def _moist_air_density(temperature_c: float, relative_humidity_pct: float, pressure_pa: float):
     pv = relative_humidity_pct / 100.0 * saturation_vapour_pressure(temperature_c)
     return (pressure_pa - VAPOUR_CORRECTION * pv) / (
         DRY_AIR_GAS_CONSTANT * (temperature_c + KELVIN_OFFSET)
@@ -86,7 +100,32 @@ def pressure_at_altitude(
         raise ValueError(f"altitude_m must be in [-500, 11000] m, got {altitude_m!r}")
     if t0 <= 0.0:
         raise ValueError(f"temperature_c must be above absolute zero, got {temperature_c!r}")
+    return _isa_pressure(altitude_m, sea_level_pa, temperature_c)
+
+
+@kernel
+def _isa_pressure(altitude_m: float, sea_level_pa: float, temperature_c: float) -> float:
+    t0 = temperature_c + KELVIN_OFFSET
     return sea_level_pa * (1.0 - ISA_LAPSE_K_PER_M * altitude_m / t0) ** ISA_EXPONENT
+
+
+@kernel
+def air_density(
+    temperature_c: float,
+    relative_humidity_pct: float,
+    pressure_pa: float,
+    site_elevation_m: float,
+    height_m: float,
+) -> float:
+    """Moist-air density (kg/m^3) at ``height_m`` above a site (:meth:`Environment.density`,
+    whose arguments it takes as floats and does not check)."""
+    if height_m == 0.0 and site_elevation_m == 0.0:
+        p = pressure_pa
+    else:
+        t_sea = temperature_c + ISA_LAPSE_K_PER_M * site_elevation_m
+        p = _isa_pressure(site_elevation_m + height_m, pressure_pa, t_sea)
+    t = temperature_c - ISA_LAPSE_K_PER_M * height_m
+    return _moist_air_density(t, relative_humidity_pct, p)
 
 
 @dataclass(frozen=True)
@@ -135,10 +174,18 @@ class Environment:
         if height_m == 0.0 and self.site_elevation_m == 0.0:
             p = self.pressure_pa
         else:
-            p = self.pressure_at(height_m)
-        return moist_air_density(self.temperature_at(height_m), self.relative_humidity_pct, p)
+            p = self.pressure_at(height_m)  # checks the altitude range
+        _check_air(self.temperature_at(height_m), self.relative_humidity_pct, p)
+        return air_density(
+            self.temperature_c,
+            self.relative_humidity_pct,
+            self.pressure_pa,
+            self.site_elevation_m,
+            float(height_m),
+        )
 
 
+@kernel
 def dryden_scales(height_m: float, sigma_horizontal_ms: float) -> tuple[float, float, float]:
     """MIL-F-8785C low-altitude Dryden scales: (L_uv_m, L_w_m, sigma_w_ms).
 
@@ -151,6 +198,56 @@ def dryden_scales(height_m: float, sigma_horizontal_ms: float) -> tuple[float, f
     l_w_m = h_ft / FT_PER_M
     sigma_w = sigma_horizontal_ms * f**0.4
     return l_uv_m, l_w_m, sigma_w
+
+
+@kernel
+def _dryden_chain(x1: float, x2: float, d: float, z1: float, z2: float) -> tuple[float, float]:
+    """Exact update of x1' = (-x1 + q w)/tau, x2' = (x1 - x2)/tau over d = dt/tau.
+
+    Normalised so that the stationary covariance is [[1/2, 1/4], [1/4, 1/4]] (unit white
+    noise intensity times tau). Transition: e^{-d} [[1, 0], [d, 1]]; process covariance
+    Q11 = (1 - e^{-2d})/2, Q12 = (1 - e^{-2d}(2d + 1))/4, Q22 = (1 - e^{-2d}(2d^2 + 2d + 1))/4.
+    """
+    e = math.exp(-d)
+    e2 = e * e
+    y1 = e * x1
+    y2 = e * (d * x1 + x2)
+    q11 = 0.5 * (1.0 - e2)
+    q12 = 0.25 * (1.0 - e2 * (2.0 * d + 1.0))
+    q22 = 0.25 * (1.0 - e2 * (2.0 * d * d + 2.0 * d + 1.0))
+    l11 = math.sqrt(max(q11, 0.0))
+    l21 = q12 / l11 if l11 > 0.0 else 0.0
+    l22 = math.sqrt(max(q22 - l21 * l21, 0.0))
+    return y1 + l11 * z1, y2 + l21 * z1 + l22 * z2
+
+
+@kernel
+def dryden_advance(dt, height_m, airspeed_ms, sigma_ms, xu, xv1, xv2, xw1, xw2, n0, n1, n2, n3, n4):
+    """The Dryden states (:class:`WindField`) advanced exactly over ``dt`` > 0 at the given height
+    and airspeed, with five standard normal draws: ``(xu, xv1, xv2, xw1, xw2)``."""
+    l_uv, l_w, _ = dryden_scales(height_m, sigma_ms)
+    v = max(airspeed_ms, DRYDEN_MIN_AIRSPEED_MS)
+    # u: Ornstein-Uhlenbeck with unit stationary variance, exact update
+    a = math.exp(-dt * v / l_uv)
+    xu = a * xu + math.sqrt(max(0.0, 1.0 - a * a)) * n0
+    xv1, xv2 = _dryden_chain(xv1, xv2, dt * v / l_uv, n1, n2)
+    xw1, xw2 = _dryden_chain(xw1, xw2, dt * v / l_w, n3, n4)
+    return xu, xv1, xv2, xw1, xw2
+
+
+@kernel
+def dryden_output(height_m, sigma_ms, xu, xv1, xv2, xw1, xw2, ux, uy):
+    """Turbulence velocity (ENU, m/s) of the Dryden states (:class:`WindField`); ``(ux, uy)`` the
+    unit horizontal direction of the mean wind (u axis)."""
+    _, _, sigma_w = dryden_scales(height_m, sigma_ms)
+    # output of (1 + sqrt3 tau s)/(1 + tau s)^2 = sqrt3 x1 + (1 - sqrt3) x2 has stationary
+    # variance 1 in these normalised states (3/2 + 2 sqrt3 (1 - sqrt3)/4 + (1 - sqrt3)^2/4).
+    s3 = math.sqrt(3.0)
+    tu = sigma_ms * xu
+    tv = sigma_ms * (s3 * xv1 + (1.0 - s3) * xv2)
+    tw = sigma_w * (s3 * xw1 + (1.0 - s3) * xw2)
+    # rotate (u along mean wind, v to its left) into ENU
+    return ux * tu - uy * tv, uy * tu + ux * tv, tw
 
 
 class WindField:
@@ -197,47 +294,18 @@ class WindField:
     def _advance(self, dt: float) -> None:
         if dt <= 0.0 or self._sigma == 0.0:
             return
-        l_uv, l_w, _ = dryden_scales(self._h, self._sigma)
-        v = max(self._v, DRYDEN_MIN_AIRSPEED_MS)
         n = self._rng.standard_normal(5)
-        # u: Ornstein-Uhlenbeck with unit stationary variance, exact update
-        a = math.exp(-dt * v / l_uv)
-        self._xu = a * self._xu + math.sqrt(max(0.0, 1.0 - a * a)) * float(n[0])
-        self._xv = self._chain(self._xv, dt * v / l_uv, float(n[1]), float(n[2]))
-        self._xw = self._chain(self._xw, dt * v / l_w, float(n[3]), float(n[4]))
-
-    @staticmethod
-    def _chain(x: tuple[float, float], d: float, z1: float, z2: float) -> tuple[float, float]:
-        """Exact update of x1' = (-x1 + q w)/tau, x2' = (x1 - x2)/tau over d = dt/tau.
-
-        Normalised so that the stationary covariance is [[1/2, 1/4], [1/4, 1/4]] (unit white
-        noise intensity times tau). Transition: e^{-d} [[1, 0], [d, 1]]; process covariance
-        Q11 = (1 - e^{-2d})/2, Q12 = (1 - e^{-2d}(2d + 1))/4, Q22 = (1 - e^{-2d}(2d^2 + 2d + 1))/4.
-        """
-        e = math.exp(-d)
-        e2 = e * e
-        x1 = e * x[0]
-        x2 = e * (d * x[0] + x[1])
-        q11 = 0.5 * (1.0 - e2)
-        q12 = 0.25 * (1.0 - e2 * (2.0 * d + 1.0))
-        q22 = 0.25 * (1.0 - e2 * (2.0 * d * d + 2.0 * d + 1.0))
-        l11 = math.sqrt(max(q11, 0.0))
-        l21 = q12 / l11 if l11 > 0.0 else 0.0
-        l22 = math.sqrt(max(q22 - l21 * l21, 0.0))
-        return x1 + l11 * z1, x2 + l21 * z1 + l22 * z2
+        self._xu, xv1, xv2, xw1, xw2 = dryden_advance(
+            dt, self._h, self._v, self._sigma, self._xu, *self._xv, *self._xw, *n.tolist()
+        )
+        self._xv, self._xw = (xv1, xv2), (xw1, xw2)
 
     def _turbulence(self) -> tuple[float, float, float]:
         if self._sigma == 0.0:
             return 0.0, 0.0, 0.0
-        _, _, sigma_w = dryden_scales(self._h, self._sigma)
-        # output of (1 + sqrt3 tau s)/(1 + tau s)^2 = sqrt3 x1 + (1 - sqrt3) x2 has stationary
-        # variance 1 in these normalised states (3/2 + 2 sqrt3 (1 - sqrt3)/4 + (1 - sqrt3)^2/4).
-        s3 = math.sqrt(3.0)
-        tu = self._sigma * self._xu
-        tv = self._sigma * (s3 * self._xv[0] + (1.0 - s3) * self._xv[1])
-        tw = sigma_w * (s3 * self._xw[0] + (1.0 - s3) * self._xw[1])
-        # rotate (u along mean wind, v to its left) into ENU
-        return self._ux * tu - self._uy * tv, self._uy * tu + self._ux * tv, tw
+        return dryden_output(
+            self._h, self._sigma, self._xu, *self._xv, *self._xw, self._ux, self._uy
+        )
 
     def step(self, dt: float) -> None:
         """Advance the turbulence state by ``dt`` seconds (at the last height/airspeed)."""

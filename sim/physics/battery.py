@@ -22,9 +22,9 @@ import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
+from sim.physics import jit
 from sim.physics.constants import KELVIN_OFFSET, SECONDS_PER_HOUR
 from sim.vehicle.spec import BatterySpec
 
@@ -38,12 +38,12 @@ __all__ = [
     "solve_current",
 ]
 
-# The step equations are compiled scalar kernels (numba, IEEE arithmetic as in Python): the
-# single battery (:class:`TheveninBattery`) and the batch of K batteries (:class:`BatteryBank`,
-# one per vehicle of the lockstep runner) run the same code, element by element.
+# The step equations are scalar kernels (sim.physics.jit: interpreted or compiled, the same
+# bits): the single battery (:class:`TheveninBattery`), the batch of K batteries
+# (:class:`BatteryBank`) and the closed loop's compiled step (one per vehicle) run the same code.
 
 
-@numba.njit(cache=True)
+@jit.kernel
 def _ocv(soc, xs, ys, m):
     """Per-cell OCV at ``soc``: piecewise-linear in the first ``m`` table points."""
     if soc <= 0.0:
@@ -61,7 +61,7 @@ def _ocv(soc, xs, ys, m):
     return ys[lo] + (soc - x0) / (xs[hi] - x0) * (ys[hi] - ys[lo])
 
 
-@numba.njit(cache=True)
+@jit.kernel
 def _solve_current(power_w, emf_v, r0_ohm):
     """Smaller root of R0 I^2 - E I + P = 0; NaN if the power exceeds E^2 / (4 R0)."""
     if r0_ohm <= 0.0:
@@ -72,7 +72,7 @@ def _solve_current(power_w, emf_v, r0_ohm):
     return 2.0 * power_w / (emf_v + math.sqrt(disc))
 
 
-@numba.njit(cache=True)
+@jit.kernel
 def _advance(soc, v_rc, current, dt, cap_as, r1, tau):
     """Coulomb count and exact RC relaxation over ``dt`` at constant current: (soc, v_rc)."""
     soc -= current * dt / cap_as
@@ -86,7 +86,7 @@ def _advance(soc, v_rc, current, dt, cap_as, r1, tau):
     return soc, v_rc
 
 
-@numba.njit(cache=True)
+@jit.kernel
 def _step_power(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, cap_as, cutoff_v):
     """One constant-power step (module docstring): (V, I, soc, v_rc, depleted)."""
     e = n_cells * _ocv(soc, xs, ys, m) - v_rc
@@ -100,7 +100,6 @@ def _step_power(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, cap_as,
     return v, current, soc, v_rc, (v <= cutoff_v or soc <= 0.0)
 
 
-@numba.njit(cache=True)
 def _step_power_bank(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, cap, cut, out):
     """:func:`_step_power` for every battery of a bank; ``out`` (K, 3) = V, I, depleted."""
     for k in range(soc.shape[0]):
@@ -275,7 +274,8 @@ class BatteryBank:
     def step_power(self, power_w: np.ndarray, dt: float) -> tuple[np.ndarray, ...]:
         """Every battery delivers its ``power_w[k]`` for ``dt``: arrays (V, I, soc, depleted)."""
         out = np.empty((len(self.soc), 3))
-        _step_power_bank(
+        bank = jit.njit(_step_power_bank) if jit.use_compiled(len(self.soc)) else _step_power_bank
+        bank(
             self.soc, self.v_rc, np.ascontiguousarray(power_w, dtype=float), float(dt),
             self.n_cells, self.xs, self.ys, self.m, self.r0, self.r1, self.tau, self.cap,
             self.cut, out,

@@ -32,11 +32,13 @@ import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
+from sim.physics import jit
 from sim.physics.aero import (
     H_FORCE_PROFILE_K,
+    _wake_pair,
+    _wake_skew_sin2,
     hover_induced_velocity,
     induced_velocity_ratio,
     inplane_force_coefficient,
@@ -44,21 +46,29 @@ from sim.physics.aero import (
     rotor_inplane_force,
     tip_speed_from_thrust,
     wake_alignment,
+    wake_inflow,
     wake_interference_velocity,
     wake_skew_sin2,
 )
 from sim.physics.atmosphere import Environment
 from sim.physics.battery import BatteryBank, TheveninBattery
+from sim.physics.jit import kernel
 from sim.physics.powertrain import esc_input_power, motor_input
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
+    "CHAIN_DTYPE",
     "PowerChain",
     "PowerChainBatch",
     "PowerSample",
+    "chain_params",
+    "chain_power",
     "inplane_force_body",
     "power_chain_key",
+    "rotor_inflow",
+    "rotor_power",
     "rotor_shaft_power",
+    "rotors_inplane_force",
 ]
 
 
@@ -75,46 +85,86 @@ class PowerSample(NamedTuple):
     depleted: bool
 
 
-@numba.njit(cache=True)
-def _row_sum_2d(a):
-    out = np.empty(a.shape[0])
-    for k in range(a.shape[0]):
-        acc = a[k, 0]
-        for j in range(1, a.shape[1]):
-            acc += a[k, j]
-        out[k] = acc
-    return out
+#: The rotor, motor and ESC parameters of one power chain, by name (:func:`chain_params`).
+CHAIN_DTYPE = np.dtype(
+    [
+        ("n_rotors", np.int64),
+        ("disc_area_m2", np.float64),
+        ("radius_m", np.float64),
+        ("thrust_coefficient", np.float64),
+        ("induced_power_factor", np.float64),
+        ("induced_mu_slope", np.float64),
+        ("wake_interference", np.float64),
+        ("profile_k_torque", np.float64),
+        ("solidity", np.float64),
+        ("blade_cd0", np.float64),
+        ("inplane_coefficient", np.float64),
+        ("kv_si", np.float64),
+        ("resistance_ohm", np.float64),
+        ("no_load_current_a", np.float64),
+        ("esc_efficiency", np.float64),
+        ("rotor_xy", np.float64, (8, 2)),
+    ]
+)
+MAX_ROTORS = 8
 
 
-@numba.njit(cache=True)
-def _inplane_flow(vb):
-    """Per vehicle (rows of ``vb``, air-relative velocity in body axes): in-plane speed (K, 1),
-    axial velocity (K, 1), unit in-plane flow direction (K, 2; +x when there is no in-plane
-    flow) and whether the inflow warm start is kept (climb or level flight, (K, 1))."""
-    k = vb.shape[0]
-    vxy = np.empty((k, 1))
-    vz = np.empty((k, 1))
-    flow = np.empty((k, 2))
-    climb = np.empty((k, 1), dtype=np.bool_)
-    for j in range(k):
-        vx, vy = vb[j, 0], vb[j, 1]
-        v = math.sqrt(vx * vx + vy * vy)
-        vxy[j, 0] = v
-        vz[j, 0] = vb[j, 2]
-        if v > 0.0:
-            flow[j, 0], flow[j, 1] = vx / v, vy / v
-        else:
-            flow[j, 0], flow[j, 1] = 1.0, 0.0
-        climb[j, 0] = vb[j, 2] >= 0.0
-    return vxy, vz, flow, climb
+def chain_params(spec: PlatformSpec) -> np.void:
+    """The :data:`CHAIN_DTYPE` record of ``spec``'s rotors, motors and ESCs."""
+    if spec.n_rotors > MAX_ROTORS:
+        raise ValueError(f"at most {MAX_ROTORS} rotors, {spec.name} has {spec.n_rotors}")
+    rot, m = spec.rotor, spec.motor
+    r = np.zeros((), dtype=CHAIN_DTYPE)
+    r["n_rotors"] = spec.n_rotors
+    r["disc_area_m2"] = spec.disc_area_per_rotor_m2
+    r["radius_m"] = spec.rotor_radius_m
+    r["thrust_coefficient"] = rot.thrust_coefficient
+    r["induced_power_factor"] = rot.induced_power_factor
+    r["induced_mu_slope"] = rot.induced_mu_slope
+    r["wake_interference"] = rot.wake_interference
+    r["profile_k_torque"] = rot.profile_k - H_FORCE_PROFILE_K
+    r["solidity"] = rot.solidity
+    r["blade_cd0"] = rot.blade_cd0
+    r["inplane_coefficient"] = inplane_force_coefficient(
+        rot.solidity, rot.blade_cd0, rot.thrust_coefficient, rot.rotor_drag_coefficient
+    )
+    r["kv_si"] = m.kv_si
+    r["resistance_ohm"] = m.resistance_ohm
+    r["no_load_current_a"] = m.no_load_current_a
+    r["esc_efficiency"] = m.esc_efficiency
+    r["rotor_xy"][: spec.n_rotors] = np.asarray(spec.rotor_xy, dtype=float)
+    return r[()]
 
 
-def _row_sum(a: np.ndarray) -> np.ndarray:
-    """Sum over the last axis in a fixed left-to-right order (independent of the batch)."""
-    a = np.asarray(a, dtype=float)
-    if a.ndim == 2 and a.flags.c_contiguous:
-        return _row_sum_2d(a)
-    return _row_sum_2d(np.ascontiguousarray(a.reshape(-1, a.shape[-1]))).reshape(a.shape[:-1])
+@kernel
+def rotor_inflow(thrust_n, v_inplane_ms, v_axial_ms, rho, guess, disc_area_m2):
+    """(ideal induced velocity v_i (m/s), inflow ratio v_i / v_h) of rotors; a stopped rotor
+    (``T <= 0``) gives 0 and keeps its ``guess``. Floats or arrays that broadcast."""
+    spinning = thrust_n > 0.0
+    t = thrust_n * spinning + (1.0 - spinning)  # 1 N where stopped: finite arithmetic, zeroed
+    vh = hover_induced_velocity(t, rho, disc_area_m2)
+    r = induced_velocity_ratio(v_axial_ms / vh, v_inplane_ms / vh, guess)
+    return r * vh * spinning, r * spinning + guess * (1.0 - spinning)
+
+
+@kernel
+def rotor_power(thrust_n, v_total_ms, v_inplane_ms, v_axial_ms, rho, c):
+    """(shaft, induced, profile power (W), rotor speed (rad/s)) of rotors of the chain ``c``
+    (:data:`CHAIN_DTYPE`) with total inflow ``v_total_ms`` (ideal induced velocity plus the wake
+    interference); zeros for a stopped rotor (module docstring)."""
+    spinning = thrust_n > 0.0
+    t = thrust_n * spinning + (1.0 - spinning)
+    area = c["disc_area_m2"]
+    omega_r = tip_speed_from_thrust(t, rho, area, c["thrust_coefficient"])
+    mu = v_inplane_ms / omega_r
+    kappa = c["induced_power_factor"] * (1.0 + c["induced_mu_slope"] * mu)
+    p_ind = kappa * t * v_total_ms
+    p_pro = profile_power(
+        rho, area, omega_r, c["solidity"], c["blade_cd0"], mu, c["profile_k_torque"]
+    )
+    shaft = p_ind + t * v_axial_ms + p_pro
+    omega = omega_r * (1.0 / c["radius_m"])
+    return shaft * spinning, p_ind * spinning, p_pro * spinning, omega * spinning
 
 
 def rotor_shaft_power(
@@ -130,41 +180,33 @@ def rotor_shaft_power(
     ``flow_dir`` (shape ``(..., 2)``, default body +x) the unit direction of the in-plane
     air-relative velocity in body axes; the other arguments then broadcast as ``(..., 1)``.
     """
-    rot = spec.rotor
-    a = spec.disc_area_per_rotor_m2
+    c = chain_params(spec)
     t = np.asarray(thrust_n, dtype=float)
-    spinning = t > 0.0
-    all_spinning = bool(spinning.all())
-    if not all_spinning:
-        t = np.where(spinning, t, 1.0)  # finite arithmetic below; zeroed at the end
-    vh = hover_induced_velocity(t, rho, a)
-    x = v_axial_ms / vh
-    m = v_inplane_ms / vh
-    r = induced_velocity_ratio(x, m, guess)
-    omega_r = tip_speed_from_thrust(t, rho, a, rot.thrust_coefficient)
-    mu = v_inplane_ms / omega_r
-    kappa = rot.induced_power_factor
-    if rot.induced_mu_slope != 0.0:
-        kappa = kappa * (1.0 + rot.induced_mu_slope * mu)
-    if rot.wake_interference > 0.0:
-        vi = r * vh
-        if not all_spinning:
-            vi = np.where(spinning, vi, 0.0)
+    vi, r = rotor_inflow(t, v_inplane_ms, v_axial_ms, rho, guess, c["disc_area_m2"])
+    if c["wake_interference"] > 0.0:
         d = flow_dir if flow_dir is not None else (1.0, 0.0)
         align = wake_alignment(spec.rotor_xy, d, spec.rotor_radius_m)
         s2 = wake_skew_sin2(v_inplane_ms, vi, v_axial_ms)
-        dv = wake_interference_velocity(vi, s2, align, rot.wake_interference)
-        p_ind = kappa * t * (vi + dv)
-    else:
-        p_ind = kappa * t * r * vh
-    k_torque = rot.profile_k - H_FORCE_PROFILE_K
-    p_pro = profile_power(rho, a, omega_r, rot.solidity, rot.blade_cd0, mu, k_torque)
-    shaft = p_ind + t * v_axial_ms + p_pro
-    omega = omega_r * (1.0 / spec.rotor_radius_m)
-    if not all_spinning:
-        out = [np.where(spinning, q, 0.0) for q in (shaft, p_ind, p_pro, omega)]
-        return (*(q[()] for q in out), np.where(spinning, r, guess)[()])
-    return shaft[()], p_ind[()], p_pro[()], omega[()], r[()]
+        vi = vi + wake_interference_velocity(vi, s2, align, c["wake_interference"])
+    shaft, p_ind, p_pro, omega = rotor_power(t, vi, v_inplane_ms, v_axial_ms, rho, c)
+    return shaft[()], p_ind[()], p_pro[()], omega[()], np.asarray(r)[()]
+
+
+@kernel
+def rotors_inplane_force(thrust, vx, vy, rho, c):
+    """One vehicle's total in-plane rotor force (N, body x and y): :func:`rotor_inplane_force`
+    of each of its rotors (``thrust`` (n,)) summed in rotor order."""
+    hx, hy = 0.0, 0.0
+    area, ct, k = c["disc_area_m2"], c["thrust_coefficient"], c["inplane_coefficient"]
+    for i in range(c["n_rotors"]):
+        tip = tip_speed_from_thrust(thrust[i], rho, area, ct)
+        fx, fy = rotor_inplane_force(thrust[i], tip, vx, vy, k)
+        if i == 0:
+            hx, hy = fx, fy
+        else:
+            hx += fx
+            hy += fy
+    return hx, hy
 
 
 def inplane_force_body(spec: PlatformSpec, thrust_n, v_air_body, rho):
@@ -173,14 +215,79 @@ def inplane_force_body(spec: PlatformSpec, thrust_n, v_air_body, rho):
     ``thrust_n`` per rotor (last axis summed); ``v_air_body`` the vehicle's air-relative velocity
     in body axes (its x and y components set the force, which opposes them).
     """
-    rot = spec.rotor
+    c = chain_params(spec)
     t = np.asarray(thrust_n, dtype=float)
-    tip = tip_speed_from_thrust(t, rho, spec.disc_area_per_rotor_m2, rot.thrust_coefficient)
-    c = inplane_force_coefficient(
-        rot.solidity, rot.blade_cd0, rot.thrust_coefficient, rot.rotor_drag_coefficient
-    )
-    hx, hy = rotor_inplane_force(t, tip, v_air_body[0], v_air_body[1], c)
-    return _row_sum(hx)[()], _row_sum(hy)[()]
+    tip = tip_speed_from_thrust(t, rho, c["disc_area_m2"], c["thrust_coefficient"])
+    hx, hy = rotor_inplane_force(t, tip, v_air_body[0], v_air_body[1], c["inplane_coefficient"])
+    return _row_sum(np.asarray(hx))[()], _row_sum(np.asarray(hy))[()]
+
+
+def _row_sum(a: np.ndarray) -> np.ndarray:
+    """Sum over the last axis in a fixed left-to-right order (independent of the batch)."""
+    out = a[..., 0].copy()
+    for j in range(1, a.shape[-1]):
+        out += a[..., j]
+    return out
+
+
+@kernel
+def chain_power(thrust, vbx, vby, vbz, rho, guess, c, avionics_w, work, out):
+    """One vehicle's rotors -> motors -> ESCs -> battery terminals (module docstring).
+
+    ``thrust`` (n,) per-rotor thrust, ``(vbx, vby, vbz)`` the air-relative velocity in body axes,
+    ``guess`` (n,) the inflow warm starts (updated in climb and level flight), ``c`` the
+    :data:`CHAIN_DTYPE` record, ``work`` scratch of at least (n + 2, n). Writes ``out[0:4]`` =
+    battery-terminal power, shaft, induced and profile power (totals over the rotors, in rotor
+    order). The kernel of the closed loop; :meth:`PowerChain.step_batch` runs it per vehicle.
+    """
+    n = c["n_rotors"]
+    v_in = math.sqrt(vbx * vbx + vby * vby)
+    if v_in > 0.0:
+        fx, fy = vbx / v_in, vby / v_in
+    else:
+        fx, fy = 1.0, 0.0
+    area = c["disc_area_m2"]
+    vi = work[n]
+    for i in range(n):
+        vi[i], r = rotor_inflow(thrust[i], v_in, vbz, rho, guess[i], area)
+        if vbz >= 0.0:
+            guess[i] = r
+    strength = c["wake_interference"]
+    if strength > 0.0:
+        s2 = work[n + 1]
+        for i in range(n):
+            s2[i] = _wake_skew_sin2(v_in, vi[i], vbz)
+            for j in range(n):
+                work[i, j] = _wake_pair(
+                    c["rotor_xy"][j, 0] - c["rotor_xy"][i, 0],
+                    c["rotor_xy"][j, 1] - c["rotor_xy"][i, 1],
+                    fx,
+                    fy,
+                    c["radius_m"],
+                )
+    p_motor = p_shaft = p_ind = p_pro = 0.0
+    for j in range(n):
+        v = vi[j] + wake_inflow(j, vi, work[n + 1], work, strength) if strength > 0.0 else vi[j]
+        shaft, ind, pro, omega = rotor_power(thrust[j], v, v_in, vbz, rho, c)
+        pm = motor_input(shaft, omega, c["kv_si"], c["resistance_ohm"], c["no_load_current_a"])[0]
+        if j == 0:
+            p_motor, p_shaft, p_ind, p_pro = pm, shaft, ind, pro
+        else:
+            p_motor += pm
+            p_shaft += shaft
+            p_ind += ind
+            p_pro += pro
+    out[0] = esc_input_power(p_motor, c["esc_efficiency"]) + avionics_w
+    out[1] = p_shaft
+    out[2] = p_ind
+    out[3] = p_pro
+
+
+def _chain_rows(thrust, vb, rho, guess, c, avionics, work, out):
+    """:func:`chain_power` for each row (vehicle) of the arrays."""
+    for k in range(thrust.shape[0]):
+        chain_power(thrust[k], vb[k, 0], vb[k, 1], vb[k, 2], rho[k], guess[k], c, avionics[k],
+                    work, out[k])  # fmt: skip
 
 
 def power_chain_key(spec: PlatformSpec) -> tuple:
@@ -243,9 +350,8 @@ class PowerChain:
         self.env = envs[0]
         self._specs, self._envs = specs, envs
         self._n = spec.n_rotors
-        m = spec.motor
-        self._motor = (m.kv_si, m.resistance_ohm, m.no_load_current_a)
-        self._esc = m.esc_efficiency
+        self._c = chain_params(spec)
+        self._work = np.zeros((self._n + 2, self._n))
         self._avionics = np.array([s.avionics_power_w for s in specs], dtype=float)
         self.reset_all(soc0)
 
@@ -300,26 +406,17 @@ class PowerChain:
         shaft, induced and profile power of each vehicle's rotors. The inflow solve of a rotor
         is warm-started from its previous root in climb and level flight.
         """
-        t = np.asarray(thrusts_n, dtype=float)
-        vxy, vz, flow, climb = _inplane_flow(np.ascontiguousarray(v_air_body, dtype=float))
-        rho_c = np.asarray(rho, dtype=float)[:, None]
-        shaft, p_ind, p_pro, omega, r = rotor_shaft_power(
-            self.spec, t, vxy, vz, rho_c, self._guess, flow
-        )
-        np.copyto(self._guess, r, where=climb)
-        p_motor = motor_input(shaft, omega, *self._motor)[0]
-        p_batt = esc_input_power(_row_sum(p_motor), self._esc) + self._avionics
+        t = np.ascontiguousarray(thrusts_n, dtype=float)
+        vb = np.ascontiguousarray(v_air_body, dtype=float)
+        rho = np.ascontiguousarray(rho, dtype=float)
+        out = np.empty((len(t), 4))
+        rows = jit.njit(_chain_rows) if jit.use_compiled(t.size) else _chain_rows
+        rows(t, vb, rho, self._guess, self._c, self._avionics, self._work, out)
+        p_batt = out[:, 0]
         volt, amp, soc, dep = self.bank.step_power(p_batt, dt)
         self.depleted_all = self.depleted_all | dep
         return PowerChainBatch(
-            volt,
-            amp,
-            volt * amp,
-            _row_sum(shaft),
-            _row_sum(p_ind),
-            _row_sum(p_pro),
-            soc,
-            self.depleted_all.copy(),
+            volt, amp, volt * amp, out[:, 1], out[:, 2], out[:, 3], soc, self.depleted_all.copy()
         )
 
     def step(

@@ -18,31 +18,25 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim.physics.jit import kernel
 from sim.vehicle.spec import MotorSpec
 
 __all__ = ["esc_input_power", "motor_input", "motor_input_power"]
 
 
+@kernel
 def motor_input(shaft_power_w, omega_rad_s, kv_si, resistance_ohm, i0_a):
     """Motor electrical (power W, current A, voltage V) for a shaft power at a rotor speed.
 
     Zeros where the rotor is stopped (``omega_rad_s <= 0``). Negative shaft power is clipped to
-    0 (no regeneration).
+    0 (no regeneration). (The guard is a product with the comparison, so that the same code runs
+    on arrays and, compiled, on floats: ``sim.physics.jit``.)
     """
-    omega = np.asarray(omega_rad_s, dtype=float)
-    turning = omega > 0.0
-    if turning.all():
-        current = np.maximum(shaft_power_w, 0.0) / omega * kv_si + i0_a
-        voltage = current * resistance_ohm + omega * (1.0 / kv_si)
-        return (voltage * current)[()], current[()], voltage[()]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        current = np.maximum(shaft_power_w, 0.0) / omega * kv_si + i0_a
-    voltage = current * resistance_ohm + omega * (1.0 / kv_si)
-    return (
-        np.where(turning, voltage * current, 0.0)[()],
-        np.where(turning, current, 0.0)[()],
-        np.where(turning, voltage, 0.0)[()],
-    )
+    turning = omega_rad_s > 0.0
+    omega = np.maximum(omega_rad_s, 1e-300)
+    current = (np.maximum(shaft_power_w, 0.0) * turning / omega * kv_si + i0_a) * turning
+    voltage = (current * resistance_ohm + omega_rad_s * (1.0 / kv_si)) * turning
+    return voltage * current, current, voltage
 
 
 def motor_input_power(shaft_power_w, omega_rad_s, motor: MotorSpec):
@@ -52,8 +46,9 @@ def motor_input_power(shaft_power_w, omega_rad_s, motor: MotorSpec):
     )[0]
 
 
-def esc_input_power(motor_power_w, esc_efficiency: float):
+@kernel
+def esc_input_power(motor_power_w, esc_efficiency):
     """ESC input power (W) = motor input power / ESC efficiency (as a product by 1/eta)."""
     if not 0.0 < esc_efficiency <= 1.0:
-        raise ValueError(f"esc_efficiency must be in (0, 1], got {esc_efficiency!r}")
+        raise ValueError("esc_efficiency must be in (0, 1]")
     return motor_power_w * (1.0 / esc_efficiency)
