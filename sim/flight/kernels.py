@@ -486,9 +486,11 @@ def vehicle_step(t, cdt, log_now, power_now, pdt, V, C, chain, q, qv, r, act, nc
 def control_step(t, cdt, log_now, power_now, pdt, active, V, C, chain, qpos, qvel, xmat, act,
                  ncon, body, ctrl, xfrc, ref, ph, normals, cps, log_row, log_ph,
                  work):  # fmt: skip
-    """:func:`vehicle_step` for the vehicles ``active`` (row indices of every array); returns
-    how many of them stopped at this step (their ``V["status"]`` is set)."""
+    """:func:`vehicle_step` for the vehicles ``active`` (row indices of every array; ``chain``
+    the batch's power chain, a one-element array); returns how many of them stopped at this
+    step (their ``V["status"]`` is set)."""
     stopped = 0
+    chain = chain[0]
     for k in active:
         vk = V[k]
         vehicle_step(t, cdt, log_now, power_now, pdt, vk, C[k], chain, qpos[k], qvel[k],

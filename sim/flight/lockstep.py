@@ -252,7 +252,7 @@ class _Batch:
             a.flags.writeable = False
         self.V = np.stack([_vehicle(f) for f in flights])
         self.C = np.stack([f.ctl.record() for f in flights])
-        self.chain = chain_params(f0.spec)
+        self.chain = np.array([chain_params(f0.spec)])  # an array: numba types it fast
         ncp = max(max(len(f.traj.checkpoints) for f in flights), 1)
         self.cps = np.zeros((k, ncp, 4))
         for j, f in enumerate(flights):
