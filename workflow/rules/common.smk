@@ -10,13 +10,6 @@ RESULTS = config["paths"]["results"]
 LOGS = config["paths"]["logs"]
 ENV = "../../envs/pipeline.yaml"
 
-
-def keys(section, *names):
-    """The configuration keys ``names`` of ``section``: a rule's params hold only what it uses,
-    so that a change elsewhere (a figure's dpi) does not rerun it (Snakemake reruns a job whose
-    params changed)."""
-    return {k: section[k] for k in names if k in section}
-
 # Checks JSON schema cannot express (platform names, payload capability, speed limits), before
 # any job: one error naming the configuration key (sim/config_checks.py).
 from sim.config_checks import check_config

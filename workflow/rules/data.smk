@@ -55,7 +55,7 @@ rule prepare_flights:
         samples=f"{PROCESSED}/flights.parquet",
         summary=f"{PROCESSED}/flight_summary.csv",
     params:
-        data=keys(config["data"], "phases", "qc", "anemometer"),
+        data={k: config["data"][k] for k in ("phases", "qc", "anemometer")},
     log:
         f"{LOGS}/data/prepare_flights.log",
     benchmark:
@@ -75,7 +75,7 @@ rule wind_convention:
         png=f"{RESULTS}/data/wind_convention.png",
         svg=f"{RESULTS}/data/wind_convention.svg",
     params:
-        data=keys(config["data"], "anemometer", "figures"),
+        data={k: config["data"][k] for k in ("anemometer", "figures")},
     log:
         f"{LOGS}/data/wind_convention.log",
     benchmark:
@@ -116,7 +116,7 @@ rule data_figures:
         map_png=f"{RESULTS}/data/figures/route_map.png",
         map_svg=f"{RESULTS}/data/figures/route_map.svg",
     params:
-        data=keys(config["data"], "example_flights", "figures"),
+        data={k: config["data"][k] for k in ("example_flights", "figures")},
     log:
         f"{LOGS}/data/data_figures.log",
     benchmark:

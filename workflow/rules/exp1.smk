@@ -22,7 +22,7 @@ rule exp1_folds:
     output:
         folds=f"{EXP1_RES}/folds.csv",
     params:
-        exp1=keys(config["exp1"], "flights", "folds"),
+        exp1={k: config["exp1"][k] for k in ("flights", "folds")},
         exclude_flags=config["data"]["floor"]["exclude_flags"],
     log:
         f"{LOGS}/exp1/exp1_folds.log",
@@ -44,7 +44,7 @@ rule exp1_fit:
         fit=f"{EXP1_RES}/fit_{{fold}}.csv",
         autopilot=f"{EXP1_RES}/autopilot_{{fold}}.json",
     params:
-        exp1=keys(config["exp1"], "platform", "replay", "fit"),
+        exp1={k: config["exp1"][k] for k in ("platform", "replay", "fit")},
         phases=config["data"]["phases"],
     log:
         f"{LOGS}/exp1/exp1_fit_{{fold}}.log",
@@ -71,7 +71,7 @@ rule exp1_simulate:
     output:
         sims=f"{EXP1_RES}/sim_{{mode}}_{{fold}}_{{batch}}.csv",
     params:
-        exp1=keys(config["exp1"], "platform", "replay", "seed", "batches_per_fold"),
+        exp1={k: config["exp1"][k] for k in ("platform", "replay", "seed", "batches_per_fold")},
         phases=config["data"]["phases"],
     log:
         f"{LOGS}/exp1/exp1_simulate_{{mode}}_{{fold}}_{{batch}}.log",
@@ -109,7 +109,7 @@ rule exp1_aggregate:
         peer_models=f"{EXP1}/peer_models.csv",
         peer_parameters=f"{EXP1}/peer_parameters.csv",
     params:
-        exp1=keys(config["exp1"], "platform", "peers", "modes", "stats"),
+        exp1={k: v for k, v in config["exp1"].items() if k in ("platform", "peers", "modes", "stats")},
     log:
         f"{LOGS}/exp1/exp1_aggregate.log",
     benchmark:
@@ -130,7 +130,7 @@ rule exp1_sensitivity:
         variants=f"{EXP1}/physics_variants.csv",
         sensitivity=f"{EXP1}/sensitivity.csv",
     params:
-        exp1=keys(config["exp1"], "platform", "replay", "fit"),
+        exp1={k: config["exp1"][k] for k in ("platform", "replay", "fit")},
         phases=config["data"]["phases"],
     log:
         f"{LOGS}/exp1/exp1_sensitivity.log",
@@ -156,7 +156,7 @@ rule exp1_paper_set:
         flights=f"{EXP1}/paper_set_flights.csv",
         counts=f"{EXP1}/paper_set_counts.csv",
     params:
-        exp1=keys(config["exp1"], "platform", "replay", "fit", "stats"),
+        exp1={k: config["exp1"][k] for k in ("platform", "replay", "fit", "stats")},
         phases=config["data"]["phases"],
     log:
         f"{LOGS}/exp1/exp1_paper_set.log",
@@ -218,7 +218,7 @@ rule exp1_calibrated_platform:
     output:
         platform=f"{EXP1}/{config['exp1']['planner_platform']}_calibrated.yaml",
     params:
-        exp1=keys(config["exp1"], "platform", "planner_platform"),
+        exp1={k: config["exp1"][k] for k in ("platform", "planner_platform")},
     log:
         f"{LOGS}/exp1/exp1_calibrated_platform.log",
     benchmark:
