@@ -49,6 +49,7 @@ import math
 
 import numpy as np
 
+from sim.physics import jit
 from sim.physics.jit import elementwise, kernel, scalar_form
 
 __all__ = [
@@ -404,6 +405,13 @@ def wake_inflow(j, induced_velocity_ms, skew_sin2, alignment, strength):
     return strength * acc
 
 
+def _wake_rows(vi, s2, align, strength, out):
+    """:func:`wake_inflow` of every rotor of every row (vehicle) of the arrays."""
+    for k in range(vi.shape[0]):
+        for j in range(vi.shape[1]):
+            out[k, j] = wake_inflow(j, vi[k], s2[k], align[k], strength)
+
+
 def wake_interference_velocity(induced_velocity_ms, skew_sin2, alignment, strength):
     """:func:`wake_inflow` of every rotor, over leading axes: arrays ``(..., n)`` and
     ``(..., n, n)``; returns ``(..., n)``."""
@@ -412,9 +420,12 @@ def wake_interference_velocity(induced_velocity_ms, skew_sin2, alignment, streng
         np.asarray(skew_sin2, dtype=float)[..., None],
         np.asarray(alignment, dtype=float),
     )
-    vi, s2 = vi[..., 0], s2[..., 0]
+    shape = vi.shape[:-1]
+    n = shape[-1]
+    vi = np.ascontiguousarray(vi[..., 0]).reshape(-1, n)
+    s2 = np.ascontiguousarray(s2[..., 0]).reshape(-1, n)
+    a = np.ascontiguousarray(a).reshape(-1, n, n)
     out = np.empty(vi.shape)
-    for idx in np.ndindex(vi.shape[:-1]):
-        for j in range(vi.shape[-1]):
-            out[(*idx, j)] = wake_inflow(j, vi[idx], s2[idx], a[idx], strength)
-    return out[()]
+    rows = jit.njit(_wake_rows) if jit.use_compiled(vi.size) else _wake_rows
+    rows(vi, s2, a, float(strength), out)
+    return out.reshape(shape)[()]

@@ -65,15 +65,21 @@ def solve_thrust_attitude(spec: PlatformSpec, force_n, v_air_world, rho):
     )
     # sum_i T_i / (Omega R)_i at equal thrust T/n: n sqrt(C_T rho A T / n)
     k = c * n * np.sqrt(rot.thrust_coefficient * rho * spec.disc_area_per_rotor_m2 / n)
-    rotor_f = f
+    # by components (elementwise arithmetic is several times faster than sums over a last axis
+    # of length 3, and gives the same bits: the sums run in the same order)
+    fx, fy, fz = f[..., 0], f[..., 1], f[..., 2]
+    vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
+    rx, ry, rz = fx, fy, fz
     for _ in range(_FIXED_POINT_STEPS):
-        t = _norm(rotor_f)
-        z = rotor_f / t[..., None]
-        v_in = v - np.sum(v * z, axis=-1)[..., None] * z
-        h = -(k * np.sqrt(t))[..., None] * v_in
-        rotor_f = f - h
-    t = _norm(rotor_f)
-    return t, rotor_f / t[..., None]
+        t = np.sqrt(rx * rx + ry * ry + rz * rz)
+        zx, zy, zz = rx / t, ry / t, rz / t
+        va = vx * zx + vy * zy + vz * zz
+        kt = k * np.sqrt(t)  # the rotor force is f - h, h = -k sqrt(T) v_inplane
+        rx = fx - -kt * (vx - va * zx)
+        ry = fy - -kt * (vy - va * zy)
+        rz = fz - -kt * (vz - va * zz)
+    t = np.sqrt(rx * rx + ry * ry + rz * rz)
+    return t, np.stack([rx / t, ry / t, rz / t], axis=-1)
 
 
 @dataclass(frozen=True)

@@ -147,20 +147,13 @@ def real_pack_replay(spec: PlatformSpec, temperature_c: float, log: pd.DataFrame
     """
     t = log["t_s"].to_numpy(dtype=float)
     p = log["power_w"].to_numpy(dtype=float)
-    tl, pl = t.tolist(), p.tolist()  # plain floats in the loop (numpy scalars are slower)
     if len(t) < 2:
         raise ValueError("real_pack_replay needs a log of at least 2 samples")
     bat = TheveninBattery(spec.battery, temperature_c)
-    v_min, charge_as, n_ok = math.inf, 0.0, len(t)
-    depleted, t_dep = False, math.nan
-    for k in range(len(tl) - 1):
-        dt = tl[k + 1] - tl[k]
-        st = bat.step_power(max(pl[k], 0.0), dt)
-        v_min = min(v_min, st.voltage_v)
-        charge_as += st.current_a * dt
-        if st.depleted:
-            depleted, t_dep, n_ok = True, tl[k], k + 1
-            break
+    volt, _, depleted, charge_as = bat.step_power_series(np.maximum(p[:-1], 0.0), np.diff(t))
+    n_ok = len(volt) if depleted else len(t)
+    t_dep = float(t[len(volt) - 1]) if depleted else math.nan
+    v_min = float(np.min(volt))
     seg = 0.5 * (p[1:n_ok] + p[: n_ok - 1]) * np.diff(t[:n_ok])
     return PackReplay(
         depleted=depleted,
