@@ -21,16 +21,25 @@ Keys:
         cost; target >= 0.5 at K >= 32);
     plus the settings and a few outcomes of the mission (energy, landing error, success).
 
-Targets on the 2-core development machine: ratio >= 1/3 and mission_wall_s < 1 (issue 3, the
-serial loop before the array-first physics), batched_ratio >= 0.5 at K >= 32 (issue 15).
-``--power-dt 0.1`` measures with the power chain at the log rate, as Experiments 2-3 run.
+Targets (``targets``: each figure beside its target and whether it is met): batched_ratio >= 0.5
+at K >= 32 (issues 15 and 22); with ``--vs DIR`` (another checkout, e.g. of the code before a
+change) the benchmark mission is flown by both in turn and ``vs`` gives both wall times and
+their ratio (issue 22: at most 1/3). ``--power-dt 0.1`` measures with the power chain at the log
+rate, as Experiments 2-3 run.
+
+``python -m sim.bench --pipeline-cost DIR [--vs-cost DIR2]`` sums the job-seconds (wall, ``s``)
+and CPU seconds of every rule from the Snakemake benchmark files under ``DIR`` (a run's
+``logs/benchmarks``), per rule and in total, and against ``DIR2`` the ratio (issue 22: at most
+1/3).
 
 ``python -m sim.bench --planner`` instead times the planner's command line as a user meets it,
 each command a fresh process (:func:`planner_bench`), and prints ONE JSON object with, per
 command, the best / median / worst wall time of ``--repeats`` runs (s), plus the bulk
 throughput of ``uav-energy batch`` (missions per minute).  ``--source DIR`` times the code in
 another checkout (prepended to ``PYTHONPATH``), e.g. the code before a change; a command that
-fails there is reported with its exit status instead of times.
+fails there is reported with its exit status instead of times. The targets (issue 22):
+``estimate``, ``endurance`` and ``range`` at most 0.35 s, ``optimal-speed`` at most 0.7 s,
+``estimate`` at most 3 x ``--help``, and at least 100,000 bulk missions per minute on 2 workers.
 """
 
 from __future__ import annotations
@@ -135,6 +144,7 @@ def run(
     config: SimConfig | None = None,
     batch_distance_m: float = 500.0,
     batch_sizes: Sequence[int] = BATCH_SIZES,
+    vs: str | None = None,
 ) -> dict[str, object]:
     """Run the benchmark and return the JSON-able dict (see module docstring)."""
     cfg = config or SimConfig()
@@ -155,6 +165,20 @@ def run(
         per_s[str(workers)] = missions / (time.perf_counter() - t0)
     lock = batched(platform, payload_kg, short, cfg, bare, batch_sizes)
     ratios = lock["batched_ratio"]
+    big = {k: v for k, v in ratios.items() if int(k) >= 32}
+    targets: dict[str, dict[str, object]] = {
+        "batched_ratio_at_k_ge_32": {
+            "value": min(big.values()) if big else None, "target": ">= 0.5",
+            "met": bool(big) and min(big.values()) >= 0.5,
+        },
+    }  # fmt: skip
+    out_vs = None
+    if vs is not None:
+        args = (platform, payload_kg, distance_m, speed_ms, cfg.power_dt_s)
+        out_vs = versus(vs, *args)
+        targets["mission_wall_vs_other"] = {
+            "value": out_vs["ratio"], "target": "<= 1/3", "met": out_vs["ratio"] <= 1.0 / 3.0,
+        }  # fmt: skip
     return {
         "bare_steps_per_s": bare,
         "loop_steps_per_s": loop,
@@ -177,14 +201,79 @@ def run(
         "mission_energy_wh": res.energy_wh,
         "landing_error_m": res.landing_error_m,
         "cpu_count": os.cpu_count(),
-        "targets_met": {
-            "ratio_ge_one_third": loop / bare >= 1.0 / 3.0,
-            "mission_wall_lt_1s": res.wall_s < 1.0,
-            "batched_ratio_ge_half_at_k_ge_32": all(
-                v >= 0.5 for k, v in ratios.items() if int(k) >= 32
-            ),
-        },
+        "load_avg_1min": os.getloadavg()[0],
+        "vs": out_vs,
+        "targets": targets,
     }
+
+
+_FLY = """
+import json, sys, time
+from sim.flight.mission import StraightMission
+from sim.flight.runner import SimConfig, simulate
+from sim.physics.atmosphere import Environment
+plat, pay, dist, speed, pdt = json.loads(sys.argv[1])
+cfg = SimConfig(power_dt_s=pdt)
+simulate(plat, StraightMission(distance_m=50.0, cruise_speed_ms=speed, altitude_m=50.0),
+         Environment(), 0, pay, config=cfg)
+m = StraightMission(distance_m=dist, cruise_speed_ms=speed, altitude_m=50.0)
+t0 = time.perf_counter()
+r = simulate(plat, m, Environment(), 0, pay, config=cfg)
+print(json.dumps({"wall_s": time.perf_counter() - t0, "energy_wh": r.energy_wh}))
+"""
+
+
+def _fly_in(source: str | None, args: tuple) -> dict[str, float]:
+    env = dict(os.environ)
+    if source is not None:
+        env["PYTHONPATH"] = os.pathsep.join([source, env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
+    out = subprocess.run(
+        [sys.executable, "-c", _FLY, json.dumps(list(args))], env=env, capture_output=True,
+        text=True, check=True, cwd=source or None,
+    )  # fmt: skip
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def versus(other: str, *args: object) -> dict[str, object]:
+    """The benchmark mission flown by this checkout and by ``other`` (a directory holding
+    another version of ``sim``), each in a fresh process, in turn ``BEST_OF`` times: the best
+    wall time of each (the mission only, after a warm-up flight) and their ratio."""
+    here = str(Path(__file__).resolve().parents[1])
+    mine, theirs = [], []
+    for _ in range(BEST_OF):
+        mine.append(_fly_in(here, args))
+        theirs.append(_fly_in(other, args))
+    a, b = min(r["wall_s"] for r in mine), min(r["wall_s"] for r in theirs)
+    return {"other": other, "mission_wall_s": a, "other_mission_wall_s": b, "ratio": a / b,
+            "energy_wh": mine[0]["energy_wh"],
+            "other_energy_wh": theirs[0]["energy_wh"]}  # fmt: skip
+
+
+def pipeline_cost(folder: str | os.PathLike[str]) -> dict[str, object]:
+    """Job-seconds (the ``s`` column: wall time of each job) and CPU seconds (``cpu_time``) of
+    every Snakemake benchmark file under ``folder``, per rule and in total."""
+    rules: dict[str, dict[str, float]] = {}
+    root = Path(folder)
+    files = sorted(root.rglob("*.tsv"))
+    if not files:
+        raise FileNotFoundError(f"no Snakemake benchmark files (*.tsv) under {root}")
+    for f in files:
+        rel = f.relative_to(root)
+        rule = rel.parts[0] if len(rel.parts) > 1 else rel.stem
+        lines = [ln.split("\t") for ln in f.read_text().splitlines() if ln.strip()]
+        head, last = lines[0], lines[-1]  # a rerun appends a row: the last one counts
+        rec = dict(zip(head, last, strict=False))
+        r = rules.setdefault(rule, {"jobs": 0, "job_s": 0.0, "cpu_s": 0.0})
+        r["jobs"] += 1
+        r["job_s"] += float(rec["s"])
+        r["cpu_s"] += float(rec.get("cpu_time", "nan"))
+    total = {
+        "jobs": sum(r["jobs"] for r in rules.values()),
+        "job_s": sum(r["job_s"] for r in rules.values()),
+        "cpu_s": sum(r["cpu_s"] for r in rules.values()),
+    }
+    return {"folder": str(root), "total": total,
+            "rules": dict(sorted(rules.items(), key=lambda kv: -kv[1]["job_s"]))}  # fmt: skip
 
 
 STUDY_PAYLOADS_KG = {"m100": 0.25, "iris": 0.3, "typhoon_h480": 1.0, "octocopter": 2.0}
@@ -242,8 +331,12 @@ PLANNER_COMMANDS: dict[str, list[str]] = {
     "optimal_speed": ["optimal-speed", "iris", "--payload-kg", "0.3", "--distance-m", "5000",
                       "--no-calibration", "--quiet"],
 }  # fmt: skip
-PLANNER_TARGETS_S = {"help": 0.3, "argument_error": 0.3, "estimate": 0.5, "endurance": 0.5,
-                     "range": 0.5, "optimal_speed": 1.0}  # fmt: skip
+PLANNER_TARGETS_S = {"help": 0.3, "argument_error": 0.3, "estimate": 0.35, "endurance": 0.35,
+                     "range": 0.35, "optimal_speed": 0.7}  # fmt: skip
+#: ``estimate`` at most this many times ``--help`` (issue 22).
+ESTIMATE_OVER_HELP = 3.0
+#: Bulk quasi-steady missions per minute on 2 workers (issue 22).
+BULK_TARGET_PER_MIN = 100_000
 _CLI = "import sys; from sim.cli import main; sys.argv[0] = 'uav-energy'; main()"
 
 
@@ -297,7 +390,7 @@ def planner_bench(
             t = sorted(w for w, _ in runs)
             out[name] = {"best_s": t[0], "median_s": statistics.median(t), "worst_s": t[-1],
                          "exit_status": codes, "target_s": PLANNER_TARGETS_S[name],
-                         "target_met": t[0] < PLANNER_TARGETS_S[name]}  # fmt: skip
+                         "target_met": t[0] <= PLANNER_TARGETS_S[name]}  # fmt: skip
         if bulk > 0:
             import pandas as pd
 
@@ -309,8 +402,12 @@ def planner_bench(
             out["batch"] = {"missions": bulk, "workers": workers, "wall_s": wall,
                             "exit_status": [code],
                             "missions_per_min": 60.0 * bulk / wall if code == 0 else None,
-                            "target_missions_per_min": 10_000,
-                            "target_met": code == 0 and 60.0 * bulk / wall >= 10_000}  # fmt: skip
+                            "target_missions_per_min": BULK_TARGET_PER_MIN,
+                            "target_met": code == 0
+                            and 60.0 * bulk / wall >= BULK_TARGET_PER_MIN}  # fmt: skip
+    est, hlp = out["estimate"]["best_s"], out["help"]["best_s"]  # type: ignore[index]
+    out["estimate_over_help"] = {"value": est / hlp, "target": ESTIMATE_OVER_HELP,
+                                 "target_met": est / hlp <= ESTIMATE_OVER_HELP}  # fmt: skip
     return out
 
 
@@ -347,7 +444,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--bulk", type=int, default=10_000, help="--planner: missions of the batch")
     ap.add_argument("--workers", type=int, default=2, help="--planner: batch workers")
     ap.add_argument("--source", default=None, help="--planner: time the code in this checkout")
+    ap.add_argument(
+        "--vs", default=None, help="also fly the mission with the code in this checkout"
+    )
+    ap.add_argument(
+        "--pipeline-cost", default=None, metavar="DIR",
+        help="instead: sum the job-seconds of the Snakemake benchmark files under DIR",
+    )  # fmt: skip
+    ap.add_argument("--vs-cost", default=None, metavar="DIR", help="--pipeline-cost: against DIR")
     a = ap.parse_args(argv)
+    if a.pipeline_cost is not None:
+        try:
+            cost = pipeline_cost(a.pipeline_cost)
+            if a.vs_cost is not None:
+                other = pipeline_cost(a.vs_cost)
+                r = cost["total"]["job_s"] / other["total"]["job_s"]  # type: ignore[index]
+                rc = cost["total"]["cpu_s"] / other["total"]["cpu_s"]  # type: ignore[index]
+                cost["vs"] = {"other": other, "job_s_ratio": r, "cpu_s_ratio": rc,
+                              "target": "<= 1/3", "target_met": r <= 1.0 / 3.0}  # fmt: skip
+        except (OSError, KeyError, ValueError) as exc:
+            ap.error(f"--pipeline-cost: {exc}")
+        print(json.dumps(cost))
+        return 0
     if a.planner:
         if a.repeats < 1 or a.bulk < 0 or a.workers < 1:
             ap.error("--repeats and --workers must be >= 1, --bulk >= 0")
@@ -370,7 +488,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         ap.error(str(exc))
     out = run(
         a.platform, a.payload, a.distance, a.speed, a.missions, a.bare_steps, cfg,
-        a.batch_distance, sizes,
+        a.batch_distance, sizes, a.vs,
     )  # fmt: skip
     out["power_dt_s"] = cfg.power_dt_s
     print(json.dumps(out))

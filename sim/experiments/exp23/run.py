@@ -44,6 +44,7 @@ import numpy as np
 import pandas as pd
 
 from sim.experiments.exp23.points import Point, wind_enu
+from sim.experiments.exp23.shortcut import CruiseWindow, extend, shortened
 from sim.flight.mission import StraightMission
 from sim.flight.runner import Job, Result, SimConfig, simulate_batch
 from sim.flight.status import ExitStatus
@@ -179,10 +180,25 @@ def spec_for(point: Point, realistic: Mapping[str, Any] | None = None) -> Platfo
     raise ValueError(f"{point.key}: unknown parameter set {point.parameter_set!r}")
 
 
+class _Flown(NamedTuple):
+    """A point's job, its environment, and the steady-cruise cut (``None``: flown in full)."""
+
+    job: Job
+    env: Environment
+    mission: StraightMission
+    cut: float | None
+
+
 def _job(
-    point: Point, mission_cfg: Mapping[str, Any], capacity_factor: float, spec: PlatformSpec
-) -> tuple[Job, Environment]:
-    """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``)."""
+    point: Point,
+    mission_cfg: Mapping[str, Any],
+    capacity_factor: float,
+    spec: PlatformSpec,
+    exact: bool = False,
+) -> _Flown:
+    """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``),
+    with its cruise cut to the steady-cruise window unless ``exact`` or turbulent
+    (:mod:`sim.experiments.exp23.shortcut`)."""
     if not (math.isfinite(capacity_factor) and capacity_factor >= 1.0):
         raise ValueError(f"capacity_factor must be >= 1, got {capacity_factor!r}")
     env = environment_for(point, float(mission_cfg["heading_deg"]))
@@ -192,15 +208,29 @@ def _job(
         altitude_m=float(mission_cfg["altitude_m"]),
         heading_deg=float(mission_cfg["heading_deg"]),
     )
+    window = None if exact else CruiseWindow.from_config(mission_cfg.get("steady_cruise"))
+    flown, cut = mission, None
+    if window is not None and env.turbulence_sigma_ms == 0.0:
+        short = shortened(mission, window)
+        if short is not None:
+            flown, cut = short
     job = Job(
         _big_battery(spec, capacity_factor),
-        mission,
+        flown,
         env,
         seed=point.seed,
         payload_kg=point.payload_kg,
         config=SimConfig(power_dt_s=mission_cfg.get("power_dt_s")),
     )
-    return job, env
+    return _Flown(job, env, mission, cut)
+
+
+def _result(f: _Flown, spec: PlatformSpec, res: Result, mission_cfg: Mapping[str, Any]) -> Result:
+    """The full mission's result (the short flight's, extended by its steady cruise)."""
+    if f.cut is None:
+        return res
+    window = CruiseWindow.from_config(mission_cfg.get("steady_cruise"))
+    return extend(res, spec, f.mission, f.cut, window)  # type: ignore[arg-type]
 
 
 def _row(
@@ -279,16 +309,18 @@ def run_point(
     capacity_factor: float,
     spec: PlatformSpec | None = None,
     realistic: Mapping[str, Any] | None = None,
+    exact: bool = False,
 ) -> dict:
     """Fly one point (see module docstring) and return its CSV row as a dict.
 
     ``spec`` overrides the platform of the point (tests use a smaller pack); otherwise
-    :func:`spec_for` picks it from the point's parameter set.
+    :func:`spec_for` picks it from the point's parameter set. ``exact`` flies the whole
+    cruise even where ``mission_cfg["steady_cruise"]`` allows the steady-cruise window.
     """
     spec = spec if spec is not None else spec_for(point, realistic)
-    job, env = _job(point, mission_cfg, capacity_factor, spec)
-    res = simulate_batch([job], infeasible="result")[0]
-    return _row(point, env, capacity_factor, spec, res)
+    f = _job(point, mission_cfg, capacity_factor, spec, exact)
+    res = simulate_batch([f.job], infeasible="result")[0]
+    return _row(point, f.env, capacity_factor, spec, _result(f, spec, res, mission_cfg))
 
 
 def run_batch(
@@ -296,8 +328,10 @@ def run_batch(
     mission_cfg: Mapping[str, Any],
     capacity_factor: float,
     realistic: Mapping[str, Any] | None = None,
+    exact: bool = False,
 ) -> pd.DataFrame:
-    """Fly the points of one batch in lockstep in this process; rows in key order.
+    """Fly the points of one batch in lockstep in this process; rows in key order (``exact``:
+    as for :func:`run_point`).
 
     Each row is the one :func:`run_point` gives (the lockstep runner's results do not
     depend on the batch).
@@ -307,12 +341,16 @@ def run_batch(
         k: spec_for(p, realistic)
         for k, p in {(p.parameter_set, p.platform): p for p in pts}.items()
     }
-    made = [_job(p, mission_cfg, capacity_factor, specs[p.parameter_set, p.platform]) for p in pts]
-    results = simulate_batch([job for job, _ in made], infeasible="result")
-    rows = [
-        _row(p, env, capacity_factor, specs[p.parameter_set, p.platform], res)
-        for p, (_, env), res in zip(pts, made, results, strict=True)
+    made = [
+        _job(p, mission_cfg, capacity_factor, specs[p.parameter_set, p.platform], exact)
+        for p in pts
     ]
+    results = simulate_batch([f.job for f in made], infeasible="result")
+    rows = []
+    for p, f, res in zip(pts, made, results, strict=True):
+        spec = specs[p.parameter_set, p.platform]
+        full = _result(f, spec, res, mission_cfg)
+        rows.append(_row(p, f.env, capacity_factor, spec, full))
     return pd.DataFrame(rows, columns=ROW_COLUMNS)
 
 
@@ -323,8 +361,10 @@ def run_batch_job(
     out: str | os.PathLike[str],
     exp2_cfg: Mapping[str, Any] | None = None,
     realistic: Mapping[str, Any] | None = None,
+    exact: bool = False,
 ) -> pd.DataFrame:
-    """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``.
+    """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``
+    (``exact``: every mission flown in full, see :func:`run_point`).
 
     ``exp2_cfg`` (Experiment 3 only): points shared with Experiment 2 are not in its batches
     (:func:`sim.experiments.exp23.points.points_for`).
@@ -335,7 +375,9 @@ def run_batch_job(
     if batch not in batches:
         raise ValueError(f"{experiment}: unknown batch {batch!r} (have {list(batches)[:3]}...)")
     t0 = time.perf_counter()
-    df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic)
+    df = run_batch(
+        batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic, exact
+    )
     write_table(df, out, "exp23_points")
     logging.getLogger(__name__).info(
         "%s batch %s: %d points, %d feasible, %.1f s", experiment, batch, len(df),

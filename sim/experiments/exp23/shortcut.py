@@ -1,0 +1,139 @@
+"""A long steady cruise flown in part: the steady-cruise window (Experiments 2-3).
+
+A point of Experiments 2-3 is a straight mission (5 km): take-off, climb, acceleration, a cruise
+at constant ground speed, deceleration, descent and landing. In calm air or a constant wind (no
+turbulence) the closed loop settles during the cruise to a steady state (the velocity
+integrals, the loop's slowest mode, decay with a time constant of 6-10 s on these platforms),
+after which every control step repeats the previous one: thrust, attitude, power. Flying the
+rest of a 2500-s cruise buys nothing, so such a point is flown with its cruise cut to
+``settle_s + window_s`` (:func:`shortened`), and the result is extended (:func:`extend`):
+
+- the short mission is the full one with the cruise ``delta_s`` shorter (``delta_s`` a multiple
+  of the 10 Hz log period), so it flies the full mission's set-points, bit for bit, until its
+  deceleration starts; deceleration, descent and landing then start from the same steady
+  state, ``delta_s`` later in the full mission;
+- the log gets, after the last cruise sample, ``delta_s`` of samples at the log rate holding
+  the means of the last ``window_s`` of cruise (positions advanced along the track at the ground
+  speed), and every later sample moves ``delta_s`` later and ``v delta_s`` along the track. The
+  Eq. (1) energy is then exactly the short flight's plus the window's mean power times
+  ``delta_s``; phase energies, durations, the mean cruise airspeed and the real-pack replay are
+  computed from the extended log as for a full flight. (Battery voltage, current and state of
+  charge of the added and later samples are the short flight's: the flown pack is the scaled
+  one; the real pack is replayed on the power.)
+
+The error against the full flight is measured on every platform, parameter set, speed and wind
+of the sweep (``python -m sim.experiments.exp23.shortcut``, README) and by ``tests/test_shortcut``
+(slow: the full flights are the reference); ``exact: true`` in the configuration flies every
+mission in full.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from sim.flight.lockstep import assemble
+from sim.flight.mission import PHASE_CODE, StraightMission
+from sim.flight.result import LOG_COLUMNS, Result
+from sim.physics.constants import J_PER_WH
+from sim.vehicle.spec import PlatformSpec
+
+__all__ = ["CruiseWindow", "extend", "shortened"]
+
+_CRUISE = PHASE_CODE["cruise"]
+_T, _X, _Y = (LOG_COLUMNS.index(c) for c in ("t_s", "x", "y"))
+_XR, _YR = (LOG_COLUMNS.index(c) for c in ("x_ref", "y_ref"))
+_P = LOG_COLUMNS.index("power_w")
+
+
+@dataclasses.dataclass(frozen=True)
+class CruiseWindow:
+    """The part of a cruise that is flown: ``settle_s`` for the transient of the acceleration
+    to decay, then ``window_s`` over which the steady power is measured (s); ``log_dt_s`` the
+    log period (the cut is a multiple of it); at least ``min_cut_s`` must be saved."""
+
+    settle_s: float = 60.0
+    window_s: float = 30.0
+    log_dt_s: float = 0.1
+    min_cut_s: float = 10.0
+
+    @classmethod
+    def from_config(cls, cfg: Mapping[str, Any] | None) -> CruiseWindow | None:
+        """From the mission's ``steady_cruise`` mapping; ``None`` (or absent) = fly in full."""
+        if not cfg:
+            return None
+        return cls(settle_s=float(cfg["settle_s"]), window_s=float(cfg["window_s"]))
+
+
+def _cruise_s(mission: StraightMission) -> float:
+    pieces = mission.build(0.0).pieces()
+    return sum(p.duration for p in pieces if p.phase == _CRUISE)
+
+
+def shortened(
+    mission: StraightMission, window: CruiseWindow
+) -> tuple[StraightMission, float] | None:
+    """(the mission with its cruise ``delta_s`` shorter, ``delta_s``), or ``None`` when the
+    cruise is too short to save ``window.min_cut_s``."""
+    keep = window.settle_s + window.window_s
+    n = math.floor((_cruise_s(mission) - keep) / window.log_dt_s)
+    delta = n * window.log_dt_s
+    if delta < window.min_cut_s:
+        return None
+    short = dataclasses.replace(
+        mission, distance_m=mission.distance_m - mission.cruise_speed_ms * delta
+    )
+    return short, delta
+
+
+def extend(
+    res: Result,
+    spec: PlatformSpec,
+    mission: StraightMission,
+    delta_s: float,
+    window: CruiseWindow,
+) -> Result:
+    """The result of the full ``mission`` from that of its :func:`shortened` form (module
+    docstring); a failed or cruise-less flight is returned as it is."""
+    log = res.log
+    phase = log["phase"].cat.codes.to_numpy(np.int64) if len(log) else np.empty(0, np.int64)
+    cruise = np.flatnonzero(phase == _CRUISE)
+    if not res.success or len(cruise) < 2:
+        return res
+    arr = log[list(LOG_COLUMNS)].to_numpy(dtype=float)
+    e = int(cruise[-1])  # the last cruise sample
+    t = arr[:, _T]
+    win = cruise[t[cruise] >= t[e] - window.window_s - 1e-9]
+    if len(win) < 2:
+        return res
+    tw, pw = t[win], arr[win, _P]
+    p_mean = float(np.sum(0.5 * (pw[1:] + pw[:-1]) * np.diff(tw)) / (tw[-1] - tw[0]))
+    n_add = round(delta_s / window.log_dt_s)
+    h = math.radians(mission.heading_deg)
+    ux, uy = math.sin(h), math.cos(h)
+    v = mission.cruise_speed_ms
+    add = np.repeat(arr[win].mean(axis=0)[None, :], n_add, axis=0)
+    steps = np.arange(1, n_add + 1) * window.log_dt_s
+    add[:, _T] = t[e] + steps
+    add[:, _P] = p_mean
+    for c, u in ((_X, ux), (_Y, uy), (_XR, ux), (_YR, uy)):
+        add[:, c] = arr[e, c] + u * v * steps
+    later = arr[e + 1 :].copy()
+    later[:, _T] += n_add * window.log_dt_s
+    for c, u in ((_X, ux), (_Y, uy), (_XR, ux), (_YR, uy)):
+        later[:, c] += u * v * delta_s
+    ext = np.concatenate([arr[: e + 1], add, later])
+    phases = np.concatenate([phase[: e + 1], np.full(n_add, _CRUISE), phase[e + 1 :]])
+    extra = {**res.extra, "cruise_cut_s": float(delta_s), "cruise_window_power_w": p_mean}
+    touch = res.extra.get("touchdown_t_s", math.nan)
+    extra["touchdown_t_s"] = touch + delta_s
+    extra["distance_m"] = res.extra.get("distance_m", math.nan) + v * delta_s
+    return assemble(
+        spec, res.payload_kg, res.seed, res.status, res.reason, ext, phases,
+        res.energy_control_rate_wh + p_mean * delta_s / J_PER_WH, res.landing_error_m,
+        res.max_tracking_error_m, res.flight_time_s + delta_s, res.wall_s, extra,
+    )  # fmt: skip
