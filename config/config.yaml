@@ -1,6 +1,10 @@
 # Pipeline configuration. Validated against workflow/schemas/config.schema.yaml at start-up.
 # Override any key on the command line, e.g.  snakemake --cores 2 --config dataset='{mirror: /path}'
 
+# true: no shortcut anywhere (every closed-loop mission of Experiments 2-3 flown in full, the
+# reference of exp2.steady_cruise):  snakemake --cores 2 --config exact=True
+exact: false
+
 dataset:
   # Rodrigues et al. (2021), "Data Collected with Package Delivery Quadcopter Drone",
   # Carnegie Mellon University, figshare article 12683453, DOI 10.1184/R1/12683453. CC BY 4.0.
@@ -228,6 +232,11 @@ exp2:
   # feasibility with the real pack is decided by replaying it on the flown power
   # (sim/experiments/exp23/run.py).
   capacity_factor: 10.0
+  # Steady-cruise window (sim/experiments/exp23/shortcut.py): a point without turbulence flies
+  # its cruise cut to settle_s + window_s and the rest of the cruise is extended at the window's
+  # power (the closed loop is in steady state there). Measured against the full flights of
+  # every point of Experiments 2-3 (README): see the README for the error. null = in full.
+  steady_cruise: {settle_s: 60.0, window_s: 30.0}
   # (a) Closed-loop turbulence Monte Carlo: Dryden (MIL-F-8785C) light turbulence; sigma
   # 0.75 m/s is mid-range of "light" at low altitude (MIL-F-8785C fig. 11: ~0.5-1 m/s).
   # Draws are whole curves on a reduced speed grid (low speeds cost the most wall time).

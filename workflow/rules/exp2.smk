@@ -28,6 +28,7 @@ rule exp2_batch:
     params:
         cfg=EXP2_MISSION_CFG,
         realistic=REALISTIC,
+        exact=config.get("exact", False),
     log:
         f"{LOGS}/exp2/exp2_batch_{{batch}}.log",
     benchmark:
@@ -48,6 +49,7 @@ rule exp2_beyond:
     params:
         cfg={**EXP2_MISSION_CFG, "speeds_beyond": config["exp2"]["speeds_beyond"]},
         realistic=REALISTIC,
+        exact=config.get("exact", False),
     log:
         f"{LOGS}/exp2/exp2_beyond_{{parameter_set}}.log",
     benchmark:

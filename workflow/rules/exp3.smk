@@ -29,6 +29,7 @@ rule exp3_batch:
         cfg=batch_config(EXP3_CFG),
         exp2_cfg=batch_config(config["exp2"]),
         realistic=REALISTIC,
+        exact=config.get("exact", False),
     log:
         f"{LOGS}/exp3/exp3_batch_{{batch}}.log",
     benchmark:

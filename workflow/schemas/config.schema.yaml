@@ -10,6 +10,10 @@ required:
 - data
 - report
 properties:
+  exact:
+    type: boolean
+    description: 'true: no shortcut anywhere: every closed-loop mission of Experiments 2-3 is flown
+      in full (exp2.steady_cruise off); the reference the shortcut is validated against.'
   dataset:
     type: object
     additionalProperties: false
@@ -700,6 +704,26 @@ properties:
         minimum: 1
         description: Pack capacity multiplier of every flight of Experiments 2 and 3 (feasibility is replayed
           on the real pack).
+      steady_cruise:
+        type:
+        - object
+        - 'null'
+        additionalProperties: false
+        required:
+        - settle_s
+        - window_s
+        properties:
+          settle_s:
+            type: number
+            minimum: 0
+            description: Cruise flown before the window, for the acceleration's transient to decay (s).
+          window_s:
+            type: number
+            exclusiveMinimum: 0
+            description: Cruise over which the steady power is measured and extended over the rest (s).
+        description: 'The steady-cruise window of Experiments 2-3 (sim/experiments/exp23/shortcut.py): a
+          point without turbulence flies its cruise cut to settle_s + window_s and the rest is extended
+          at the window''s power; null (or exact: true) flies every cruise in full.' 
       turbulence:
         type: object
         additionalProperties: false

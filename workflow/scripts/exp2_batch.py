@@ -11,7 +11,7 @@ def main(smk) -> None:
     log_to_file(smk.log[0])
     run_batch_job(
         "exp2", smk.wildcards.batch, smk.params.cfg, smk.output.csv,
-        realistic=smk.params.realistic,
+        realistic=smk.params.realistic, exact=smk.params.exact,
     )  # fmt: skip
 
 

@@ -5,6 +5,7 @@ import logging
 import sys
 
 from sim.experiments.exp23.run import beyond_points, run_batch
+from sim.experiments.exp23.shortcut import CruiseWindow
 from sim.io import log_to_file, write_csv_atomic
 
 
@@ -14,7 +15,8 @@ def main(smk) -> None:
     cfg = smk.params.cfg
     ps = str(smk.wildcards.parameter_set)
     pts = beyond_points(cfg, ps, smk.params.realistic)
-    df = run_batch(pts, cfg["mission"], float(cfg["capacity_factor"]), smk.params.realistic)
+    window = None if smk.params.exact else CruiseWindow.from_config(cfg.get("steady_cruise"))
+    df = run_batch(pts, cfg["mission"], float(cfg["capacity_factor"]), smk.params.realistic, window)
     write_csv_atomic(df, smk.output.csv)
     logging.info("%s: %d points beyond the grid, up to %s m/s", ps, len(df),
                  df["speed_ms"].max() if len(df) else "-")  # fmt: skip

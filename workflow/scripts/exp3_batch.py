@@ -11,7 +11,7 @@ def main(smk) -> None:
     log_to_file(smk.log[0])
     run_batch_job(
         "exp3", smk.wildcards.batch, smk.params.cfg, smk.output.csv, smk.params.exp2_cfg,
-        smk.params.realistic,
+        smk.params.realistic, smk.params.exact,
     )  # fmt: skip
 
 

@@ -368,7 +368,12 @@ AGGREGATE_ONLY_KEYS: frozenset[str] = frozenset(
     {"parameter_mc", "extended", "figures", "transfer", "model_form", "speeds_beyond"}
 )
 #: Keys of Experiment 3 that are Experiment 2's (one home: config ``exp2``).
-SHARED_WITH_EXP2: tuple[str, ...] = ("mission", "capacity_factor", "parameter_sets")
+SHARED_WITH_EXP2: tuple[str, ...] = (
+    "mission",
+    "capacity_factor",
+    "parameter_sets",
+    "steady_cruise",
+)
 
 
 def batch_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
@@ -378,6 +383,7 @@ def batch_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
 
 def exp3_section(config: Mapping[str, Any]) -> dict[str, Any]:
     """Experiment 3's config section completed with the keys it shares with Experiment 2
-    (:data:`SHARED_WITH_EXP2`: the mission and the pack scaling, so the calm baselines are
-    Experiment 2's missions)."""
-    return {**config["exp3"], **{k: config["exp2"][k] for k in SHARED_WITH_EXP2}}
+    (:data:`SHARED_WITH_EXP2`: the mission, the pack scaling and the steady-cruise window, so
+    the calm baselines are Experiment 2's missions)."""
+    shared = {k: config["exp2"][k] for k in SHARED_WITH_EXP2 if k in config["exp2"]}
+    return {**config["exp3"], **shared}

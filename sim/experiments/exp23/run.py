@@ -181,12 +181,14 @@ def spec_for(point: Point, realistic: Mapping[str, Any] | None = None) -> Platfo
 
 
 class _Flown(NamedTuple):
-    """A point's job, its environment, and the steady-cruise cut (``None``: flown in full)."""
+    """A point's job, its environment, the full mission and the steady-cruise cut (``None``:
+    flown in full) with its window."""
 
     job: Job
     env: Environment
     mission: StraightMission
     cut: float | None
+    window: CruiseWindow | None
 
 
 def _job(
@@ -194,11 +196,11 @@ def _job(
     mission_cfg: Mapping[str, Any],
     capacity_factor: float,
     spec: PlatformSpec,
-    exact: bool = False,
+    window: CruiseWindow | None = None,
 ) -> _Flown:
     """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``),
-    with its cruise cut to the steady-cruise window unless ``exact`` or turbulent
-    (:mod:`sim.experiments.exp23.shortcut`)."""
+    with its cruise cut to the steady-cruise ``window`` unless it is turbulent
+    (:mod:`sim.experiments.exp23.shortcut`; ``None``: flown in full)."""
     if not (math.isfinite(capacity_factor) and capacity_factor >= 1.0):
         raise ValueError(f"capacity_factor must be >= 1, got {capacity_factor!r}")
     env = environment_for(point, float(mission_cfg["heading_deg"]))
@@ -208,7 +210,6 @@ def _job(
         altitude_m=float(mission_cfg["altitude_m"]),
         heading_deg=float(mission_cfg["heading_deg"]),
     )
-    window = None if exact else CruiseWindow.from_config(mission_cfg.get("steady_cruise"))
     flown, cut = mission, None
     if window is not None and env.turbulence_sigma_ms == 0.0:
         short = shortened(mission, window)
@@ -222,15 +223,14 @@ def _job(
         payload_kg=point.payload_kg,
         config=SimConfig(power_dt_s=mission_cfg.get("power_dt_s")),
     )
-    return _Flown(job, env, mission, cut)
+    return _Flown(job, env, mission, cut, window)
 
 
-def _result(f: _Flown, spec: PlatformSpec, res: Result, mission_cfg: Mapping[str, Any]) -> Result:
+def _result(f: _Flown, spec: PlatformSpec, res: Result) -> Result:
     """The full mission's result (the short flight's, extended by its steady cruise)."""
-    if f.cut is None:
+    if f.cut is None or f.window is None:
         return res
-    window = CruiseWindow.from_config(mission_cfg.get("steady_cruise"))
-    return extend(res, spec, f.mission, f.cut, window)  # type: ignore[arg-type]
+    return extend(res, spec, f.mission, f.cut, f.window)
 
 
 def _row(
@@ -309,18 +309,18 @@ def run_point(
     capacity_factor: float,
     spec: PlatformSpec | None = None,
     realistic: Mapping[str, Any] | None = None,
-    exact: bool = False,
+    window: CruiseWindow | None = None,
 ) -> dict:
     """Fly one point (see module docstring) and return its CSV row as a dict.
 
     ``spec`` overrides the platform of the point (tests use a smaller pack); otherwise
-    :func:`spec_for` picks it from the point's parameter set. ``exact`` flies the whole
-    cruise even where ``mission_cfg["steady_cruise"]`` allows the steady-cruise window.
+    :func:`spec_for` picks it from the point's parameter set. ``window``: the steady-cruise
+    window (:mod:`sim.experiments.exp23.shortcut`), ``None`` flies the whole cruise.
     """
     spec = spec if spec is not None else spec_for(point, realistic)
-    f = _job(point, mission_cfg, capacity_factor, spec, exact)
+    f = _job(point, mission_cfg, capacity_factor, spec, window)
     res = simulate_batch([f.job], infeasible="result")[0]
-    return _row(point, f.env, capacity_factor, spec, _result(f, spec, res, mission_cfg))
+    return _row(point, f.env, capacity_factor, spec, _result(f, spec, res))
 
 
 def run_batch(
@@ -328,9 +328,9 @@ def run_batch(
     mission_cfg: Mapping[str, Any],
     capacity_factor: float,
     realistic: Mapping[str, Any] | None = None,
-    exact: bool = False,
+    window: CruiseWindow | None = None,
 ) -> pd.DataFrame:
-    """Fly the points of one batch in lockstep in this process; rows in key order (``exact``:
+    """Fly the points of one batch in lockstep in this process; rows in key order (``window``:
     as for :func:`run_point`).
 
     Each row is the one :func:`run_point` gives (the lockstep runner's results do not
@@ -342,14 +342,14 @@ def run_batch(
         for k, p in {(p.parameter_set, p.platform): p for p in pts}.items()
     }
     made = [
-        _job(p, mission_cfg, capacity_factor, specs[p.parameter_set, p.platform], exact)
+        _job(p, mission_cfg, capacity_factor, specs[p.parameter_set, p.platform], window)
         for p in pts
     ]
     results = simulate_batch([f.job for f in made], infeasible="result")
     rows = []
     for p, f, res in zip(pts, made, results, strict=True):
         spec = specs[p.parameter_set, p.platform]
-        full = _result(f, spec, res, mission_cfg)
+        full = _result(f, spec, res)
         rows.append(_row(p, f.env, capacity_factor, spec, full))
     return pd.DataFrame(rows, columns=ROW_COLUMNS)
 
@@ -363,8 +363,9 @@ def run_batch_job(
     realistic: Mapping[str, Any] | None = None,
     exact: bool = False,
 ) -> pd.DataFrame:
-    """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``
-    (``exact``: every mission flown in full, see :func:`run_point`).
+    """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``;
+    the steady-cruise window is ``cfg["steady_cruise"]`` unless ``exact`` (every mission flown
+    in full).
 
     ``exp2_cfg`` (Experiment 3 only): points shared with Experiment 2 are not in its batches
     (:func:`sim.experiments.exp23.points.points_for`).
@@ -375,9 +376,8 @@ def run_batch_job(
     if batch not in batches:
         raise ValueError(f"{experiment}: unknown batch {batch!r} (have {list(batches)[:3]}...)")
     t0 = time.perf_counter()
-    df = run_batch(
-        batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic, exact
-    )
+    window = None if exact else CruiseWindow.from_config(cfg.get("steady_cruise"))
+    df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic, window)
     write_table(df, out, "exp23_points")
     logging.getLogger(__name__).info(
         "%s batch %s: %d points, %d feasible, %.1f s", experiment, batch, len(df),

@@ -137,3 +137,80 @@ def extend(
         res.energy_control_rate_wh + p_mean * delta_s / J_PER_WH, res.landing_error_m,
         res.max_tracking_error_m, res.flight_time_s + delta_s, res.wall_s, extra,
     )  # fmt: skip
+
+
+#: The row columns compared by :func:`compare` (relative differences).
+COMPARED = (
+    "energy_wh",
+    "cruise_energy_wh",
+    "energy_real_battery_wh",
+    "real_pack_charge_ah",
+    "flight_time_s",
+    "mean_cruise_airspeed_ms",
+)
+
+
+def compare(full: Any, short: Any) -> Any:
+    """Per class of points (platform, parameter set, wind along and across, temperature): the
+    largest relative difference of each :data:`COMPARED` column between the rows of a run with
+    the steady-cruise window (``short``) and one flying every mission in full (``full``), over
+    the points both have, and how many verdicts (``feasible``, ``exit_status``) differ."""
+    import pandas as pd
+
+    keys = ["key"]
+    both = full.merge(short, on=keys, suffixes=("_full", "_short"))
+    if not len(both):
+        raise ValueError("the two runs have no point in common")
+    cls = ["platform_full", "parameter_set_full", "wind_along_ms_full", "wind_cross_ms_full",
+           "temperature_c_full", "turbulence_sigma_ms_full"]  # fmt: skip
+    out = []
+    for name, g in both.groupby(cls, dropna=False):
+        row: dict[str, Any] = dict(zip([c.removesuffix("_full") for c in cls], name, strict=True))
+        row["points"] = len(g)
+        for c in COMPARED:
+            a, b = g[f"{c}_short"].to_numpy(float), g[f"{c}_full"].to_numpy(float)
+            ok = np.isfinite(a) & np.isfinite(b) & (b != 0)
+            row[f"max_rel_{c}"] = float(np.max(np.abs(a[ok] / b[ok] - 1.0))) if ok.any() else 0.0
+        row["verdicts_differ"] = int(
+            ((g["feasible_full"] != g["feasible_short"])
+             | (g["exit_status_full"] != g["exit_status_short"])).sum()
+        )  # fmt: skip
+        out.append(row)
+    return pd.DataFrame(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m sim.experiments.exp23.shortcut FULL SHORT``: :func:`compare` the batch CSVs
+    (``exp2/batches``, ``exp2/beyond_*``, ``exp3/batches``) under two ``resources`` folders, one
+    flown in full (``exact: true``, or a run before the window existed) and one with it."""
+    import argparse
+    import json
+    from pathlib import Path
+
+    import pandas as pd
+
+    ap = argparse.ArgumentParser(prog="python -m sim.experiments.exp23.shortcut")
+    ap.add_argument("full", type=Path, help="resources folder of a run flown in full")
+    ap.add_argument("short", type=Path, help="resources folder of a run with the window")
+    ap.add_argument("-o", "--output", type=Path, help="write the per-class table as CSV")
+    a = ap.parse_args(argv)
+
+    def rows(root: Path) -> pd.DataFrame:
+        files = sorted(root.glob("exp2/batches/*.csv")) + sorted(root.glob("exp2/beyond_*.csv"))
+        files += sorted(root.glob("exp3/batches/*.csv"))
+        if not files:
+            ap.error(f"no batch CSVs under {root}")
+        return pd.concat([pd.read_csv(f) for f in files], ignore_index=True)
+
+    table = compare(rows(a.full), rows(a.short))
+    if a.output:
+        table.to_csv(a.output, index=False)
+    worst = {c: float(table[f"max_rel_{c}"].max()) for c in COMPARED}
+    summary = {"classes": len(table), "points": int(table["points"].sum()), "max_rel": worst,
+               "verdicts_differ": int(table["verdicts_differ"].sum())}  # fmt: skip
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
