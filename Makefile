@@ -6,7 +6,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: reproduce test lint system-deps clean-results
+.PHONY: reproduce test lint system-deps bytecode clean-results
 
 $(STAMP): pyproject.toml
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "error: $(PYTHON) not found (Python 3.11 is required)"; exit 1; }
@@ -18,10 +18,15 @@ $(STAMP): pyproject.toml
 system-deps:
 	@bash .ci/system-deps.sh
 
-reproduce: $(STAMP) system-deps
+# Bytecode of sim/: Python reads it even where PYTHONDONTWRITEBYTECODE forbids writing it at
+# import, so that no process (a planner answer, each pipeline job) recompiles the sources.
+bytecode: $(STAMP)
+	$(BIN)/python -m compileall -q sim
+
+reproduce: $(STAMP) system-deps bytecode
 	$(BIN)/snakemake --cores 2
 
-test: $(STAMP) system-deps
+test: $(STAMP) system-deps bytecode
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/snakemake --lint

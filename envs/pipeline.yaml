@@ -21,7 +21,7 @@ dependencies:
   - pyyaml>=6.0,<7
   - jsonschema>=4.26,<5
   - tqdm>=4.70,<5
-  - typer>=0.29,<0.30
+  - typer>=0.28,<0.29
   - weasyprint>=70,<71
   - pytest>=9.2,<10
   - pytest-xdist>=3.9,<4

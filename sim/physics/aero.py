@@ -422,9 +422,9 @@ def wake_interference_velocity(induced_velocity_ms, skew_sin2, alignment, streng
     )
     shape = vi.shape[:-1]
     n = shape[-1]
-    vi = np.ascontiguousarray(vi[..., 0]).reshape(-1, n)
-    s2 = np.ascontiguousarray(s2[..., 0]).reshape(-1, n)
-    a = np.ascontiguousarray(a).reshape(-1, n, n)
+    vi = np.array(vi[..., 0], order="C").reshape(-1, n)  # copies: broadcast views are
+    s2 = np.array(s2[..., 0], order="C").reshape(-1, n)  # read-only
+    a = np.array(a, order="C").reshape(-1, n, n)
     out = np.empty(vi.shape)
     rows = jit.njit(_wake_rows) if jit.use_compiled(vi.size) else _wake_rows
     rows(vi, s2, a, float(strength), out)

@@ -21,15 +21,15 @@ Frames and conventions (SI units throughout):
 from __future__ import annotations
 
 import functools
+import hashlib
 import itertools
 import json
 import math
+import os
 import pathlib
 import re
 from dataclasses import dataclass, field
 from typing import Any
-
-import jsonschema
 
 from sim.physics.constants import STANDARD_GRAVITY_MS2
 from sim.yamlio import YamlFileError, read_yaml
@@ -295,9 +295,40 @@ def available_platforms() -> list[str]:
 
 
 @functools.cache
-def _validator() -> jsonschema.Draft202012Validator:
+def _validator() -> Any:
+    import jsonschema  # ~0.05 s to import: only when a file is not known to be valid
+
     with SCHEMA_PATH.open(encoding="utf-8") as fh:
         return jsonschema.Draft202012Validator(json.load(fh))
+
+
+def _valid_stamp(raw: dict[str, Any]) -> pathlib.Path | None:
+    """Where a platform mapping that passed the schema is remembered: one empty file named by
+    the SHA-256 of the schema and the mapping, under the user's cache folder (``None`` when
+    there is no home); a mapping found there is not validated again."""
+    base = os.environ.get("XDG_CACHE_HOME") or (
+        os.path.join(os.path.expanduser("~"), ".cache") if os.path.expanduser("~") != "~" else ""
+    )
+    if not base:
+        return None
+    h = hashlib.sha256(SCHEMA_PATH.read_bytes())
+    h.update(json.dumps(raw, sort_keys=True, default=repr).encode())
+    return pathlib.Path(base) / "uav-energy" / "valid-platforms" / h.hexdigest()
+
+
+def _schema_errors(raw: dict[str, Any]) -> list[Any]:
+    """The schema's errors of a platform mapping (none for one validated before)."""
+    stamp = _valid_stamp(raw)
+    if stamp is not None and stamp.exists():
+        return []
+    errors = sorted(_validator().iter_errors(raw), key=lambda e: list(map(str, e.absolute_path)))
+    if not errors and stamp is not None:
+        try:
+            stamp.parent.mkdir(parents=True, exist_ok=True)
+            stamp.touch()
+        except OSError:  # a read-only cache: validate every time
+            pass
+    return errors
 
 
 # the OCV table's stored energy must match the pack's rated energy within this fraction
@@ -526,8 +557,7 @@ def _read_raw(
 def _load_uncached(path: pathlib.Path, chain: list[pathlib.Path] | None = None) -> PlatformSpec:
     raw = _read_raw(path, chain=chain)
     _check_finite(path, raw)
-    validator = _validator()
-    errors = sorted(validator.iter_errors(raw), key=lambda e: list(map(str, e.absolute_path)))
+    errors = _schema_errors(raw)
     if errors:
         e = errors[0]
         where = ".".join(str(p) for p in e.absolute_path).removesuffix(".value") or "<top level>"
