@@ -116,14 +116,18 @@ def _step_power_bank(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, ca
 
 def _step_power_series(soc, v_rc, power_w, dt, n_cells, xs, ys, m, r0, r1, tau, cap, cut, out):
     """:func:`_step_power` over a series of (power, duration) until the first depleted step;
-    ``out`` (n, 2) = V, I. Returns (steps done, depleted, soc, v_rc, charge drawn (A s))."""
+    ``out`` (n, 5) = V, I, SoC and RC voltage before the step, SoC after it. Returns (steps
+    done, the last one depleted, soc, v_rc after it, charge drawn (A s))."""
     charge = 0.0
     for k in range(power_w.shape[0]):
+        out[k, 2] = soc
+        out[k, 3] = v_rc
         v, i, soc, v_rc, dep = _step_power(
             soc, v_rc, power_w[k], dt[k], n_cells, xs, ys, m, r0, r1, tau, cap, cut
         )
         out[k, 0] = v
         out[k, 1] = i
+        out[k, 4] = soc
         charge += i * dt[k]
         if dep:
             return k + 1, True, soc, v_rc, charge
@@ -245,18 +249,20 @@ class TheveninBattery:
 
     def step_power_series(
         self, power_w: np.ndarray, dt_s: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, bool, float]:
-        """:meth:`step_power` for each (power, duration) in turn until the battery is depleted:
-        (V (n_done,), I (n_done,), depleted, charge drawn (A s)); the state advances likewise."""
+    ) -> tuple[np.ndarray, bool, float]:
+        """:meth:`step_power` for each (power, duration) in turn until a step is depleted (that
+        step included): (rows (n_done, 5): V, I, SoC and RC voltage before the step, SoC after
+        it; whether the last row is depleted; the charge drawn (A s)). The state advances
+        likewise; one compiled call for a long series (:mod:`sim.physics.jit`)."""
         p = np.ascontiguousarray(power_w, dtype=float)
         dt = np.ascontiguousarray(dt_s, dtype=float)
-        out = np.empty((len(p), 2))
+        out = np.empty((len(p), 5))
         run = jit.njit(_step_power_series) if jit.use_compiled(len(p)) else _step_power_series
         n, dep, self.soc, self.v_rc, charge = run(
             self.soc, self.v_rc, p, dt, float(self._n), self._xs, self._ys, len(self._xs),
             self._r0, self._r1, self._tau, self._cap_as, self._cutoff_v, out,
         )  # fmt: skip
-        return out[:n, 0], out[:n, 1], bool(dep), float(charge)
+        return out[:n], bool(dep), float(charge)
 
     def step_current(self, current_a: float, dt: float) -> BatteryStep:
         """Draw a constant ``current_a`` (A) for ``dt`` seconds (coulomb counting)."""

@@ -1,12 +1,13 @@
 """The electrical power chain of a multirotor: rotors -> motors -> ESCs -> battery.
 
-:class:`PowerChain` is the per-step facade used by the runner: all rotors of a batch of K
-vehicles (sharing rotors and motors) in one array call of :func:`rotor_shaft_power`
-(warm-started inflow solve per rotor), a :class:`sim.physics.battery.BatteryBank`, and the
-rotors' in-plane force that the runner applies to the body (:func:`inplane_force_body`, and
-:meth:`PowerChain.inplane_force_batch` for a batch). The
-quasi-steady path (:mod:`sim.physics.quasi_steady`: trim, calibration states) is built from the
-same functions.
+Each effect is one function of floats or arrays (:func:`rotor_inflow`, :func:`rotor_power`, the
+aerodynamics of :mod:`sim.physics.aero`, :mod:`sim.physics.powertrain`,
+:mod:`sim.physics.battery`). Two compositions call them: :func:`rotor_shaft_power` on arrays (the
+quasi-steady path, :mod:`sim.physics.quasi_steady`: trim, calibration states, the planner) and
+:func:`chain_power` for one vehicle's rotors (a kernel, :mod:`sim.physics.jit`: the closed loop's
+compiled step calls it every power step, with a warm-started inflow solve per rotor);
+:class:`PowerChain` steps K vehicles' chains and batteries with it from Python. The record
+:data:`CHAIN_DTYPE` holds a chain's rotor, motor and ESC parameters by name.
 
 Per rotor i with thrust T_i, and the vehicle's air-relative velocity in the body frame
 (v_x, v_y, v_z) (z = thrust axis; body rotation is neglected, all rotors see the same velocity):

@@ -94,24 +94,38 @@ def discharge(
 ) -> Discharge:
     """Fly the battery over ``timeline`` from ``soc0`` until its end or the cut-off."""
     bat = TheveninBattery(battery, temperature_c, soc0)
-    # per step: t, h, P, V, I, soc at start, soc at end, phase, RC voltage at start
-    rows: list[tuple[float, float, float, float, float, float, float, int, float]] = []
+    dt = timeline.dt_s
+    n = np.maximum(1, np.ceil(dt / BATTERY_STEP_S - 1e-9)).astype(np.int64)
+    piece = np.repeat(np.arange(len(dt)), n)
+    j = np.arange(len(piece)) - np.repeat(np.cumsum(n) - n, n)  # step within its interval
+    h = (dt / n)[piece]
+    t = timeline.t0_s[piece] + j * h
+    p = timeline.power_w[piece]
+    ph = timeline.phase[piece].astype(np.int64)
+    # the steps until the first whose power cannot be held above the cut-off (one kernel call)
+    steps, depleted, _ = bat.step_power_series(p, h)
+    k = len(steps) - 1 if depleted else len(steps)
+    rows = [np.column_stack([t[:k], h[:k], p[:k], steps[:k, 0:2], steps[:k, 2], steps[:k, 4],
+                             ph[:k], steps[:k, 3]])]  # fmt: skip
     end = timeline.duration_s
-    depleted = False
-    for t0, dt, p, ph in zip(
-        timeline.t0_s.tolist(), timeline.dt_s.tolist(), timeline.power_w.tolist(),
-        timeline.phase.tolist(), strict=True,
-    ):  # fmt: skip
-        n = max(1, math.ceil(dt / BATTERY_STEP_S - 1e-9))
-        h = dt / n
-        for j in range(n):
-            if not _step(bat, rows, t0 + j * h, h, p, int(ph)):
-                depleted = True
-                end = _refine(bat, rows, t0 + j * h)
-                break
-        if depleted:
-            break
-    arr = np.array(rows, dtype=float).reshape(-1, 9)
+    if depleted:
+        end = float(t[k])
+        bat.soc, bat.v_rc = float(steps[k, 2]), float(steps[k, 3])
+        if k > 0:  # re-fly the step before the cut-off in REFINE_STEPS sub-steps
+            rows[0] = rows[0][:-1]
+            bat.soc, bat.v_rc = float(steps[k - 1, 2]), float(steps[k - 1, 3])
+            kk = h[k - 1] / REFINE_STEPS
+            sub_p = np.full(REFINE_STEPS, p[k - 1])
+            sub, dep, _ = bat.step_power_series(sub_p, np.full(REFINE_STEPS, kk))
+            m = len(sub) - 1 if dep else len(sub)
+            ts = t[k - 1] + np.arange(m) * kk
+            rows.append(np.column_stack([ts, np.full(m, kk), sub_p[:m], sub[:m, 0:2],
+                                         sub[:m, 2], sub[:m, 4], np.full(m, ph[k - 1]),
+                                         sub[:m, 3]]))  # fmt: skip
+            if dep:
+                end = float(t[k - 1] + m * kk)
+                bat.soc, bat.v_rc = float(sub[m, 2]), float(sub[m, 3])
+    arr = np.concatenate(rows).reshape(-1, 9)
     return Discharge(
         t_s=arr[:, 0],
         dt_s=arr[:, 1],
@@ -125,27 +139,3 @@ def discharge(
         end_s=end,
         soc_final=float(bat.soc),
     )
-
-
-def _step(bat: TheveninBattery, rows: list, t: float, h: float, p: float, ph: int) -> bool:
-    """One battery step, recorded; False (state unchanged, nothing recorded) at the cut-off."""
-    s0, v0 = bat.soc, bat.v_rc
-    bs = bat.step_power(p, h)
-    if bs.depleted:
-        bat.soc, bat.v_rc = s0, v0
-        return False
-    rows.append((t, h, p, bs.voltage_v, bs.current_a, s0, bs.soc, ph, v0))
-    return True
-
-
-def _refine(bat: TheveninBattery, rows: list, t_cut: float) -> float:
-    """Re-fly the last step before the cut-off in sub-steps; the cut-off time (s)."""
-    if not rows:
-        return t_cut
-    t, h, p, _, _, s0, _, ph, v0 = rows.pop()
-    bat.soc, bat.v_rc = s0, v0
-    k = h / REFINE_STEPS
-    for j in range(REFINE_STEPS):
-        if not _step(bat, rows, t + j * k, k, p, ph):
-            return t + j * k
-    return t_cut

@@ -37,7 +37,6 @@ result does not depend on the others), so thousands of missions take seconds.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -152,59 +151,67 @@ def _wind(plan: FlightPlan, t_s: float, h_m: float) -> tuple[float, float, float
     return plan.wind.velocity_enu(t_s, h_m)
 
 
-def _nodes(plan: FlightPlan) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """Per piece: node arrays (velocity, acceleration, wind, rho) and interval arrays."""
-    nodes: list[np.ndarray] = []
-    ivals: list[np.ndarray] = []
-    for pc in plan.pieces:
-        d = pc.duration
-        ramp = pc.accel != (0.0, 0.0, 0.0)
-        n = max(1, math.ceil(d / RAMP_STEP_S - 1e-9)) if ramp else 1
-        tau = np.linspace(0.0, d, n + 1) if ramp else np.array([0.5 * d])
-        t_mid = pc.t0 + 0.5 * d
-        h_mid = pc.p0[2] + 0.5 * d * pc.v0[2] + 0.125 * d * d * pc.accel[2]
-        rho = plan.env.density(max(h_mid, 0.0))
-        w = _wind(plan, t_mid, max(h_mid, 0.0))
-        node = np.empty((len(tau), 10))
-        for k in range(3):
-            node[:, k] = pc.v0[k] + pc.accel[k] * tau
-            node[:, 3 + k] = pc.accel[k]
-            node[:, 6 + k] = w[k]
-        node[:, 9] = rho
-        nodes.append(node)
-        if ramp:
-            iv = np.empty((n, 5))
-            iv[:, 0] = pc.t0 + tau[:-1]
-            iv[:, 1] = np.diff(tau)
-            iv[:, 2] = np.arange(n)  # first node (relative); the second is the next one
-            iv[:, 3] = 1.0
-        else:
-            iv = np.array([[pc.t0, d, 0.0, 0.0, 0.0]])
-        iv[:, 4] = pc.phase
-        ivals.append(iv)
-    return nodes, ivals
+def _nodes(plan: FlightPlan) -> tuple[np.ndarray, np.ndarray]:
+    """The plan's nodes (velocity, acceleration, wind, rho: ``(N, 10)``) and intervals (start,
+    length, first node, 1 for a ramp, phase: ``(M, 5)``, first node relative to the plan)."""
+    pcs = plan.pieces
+    k = len(pcs)
+    d = np.array([pc.duration for pc in pcs])
+    t0 = np.array([pc.t0 for pc in pcs])
+    p0z = np.array([pc.p0[2] for pc in pcs])
+    v0 = np.array([pc.v0 for pc in pcs]).reshape(k, 3)
+    acc = np.array([pc.accel for pc in pcs]).reshape(k, 3)
+    phase = np.array([pc.phase for pc in pcs], dtype=float)
+    ramp = np.any(acc != 0.0, axis=1)
+    n = np.where(ramp, np.maximum(1, np.ceil(d / RAMP_STEP_S - 1e-9)), 1).astype(np.int64)
+    # each piece meets the air (density, wind) of its mid-time and mid-height
+    h_mid = np.maximum(p0z + 0.5 * d * v0[:, 2] + 0.125 * d * d * acc[:, 2], 0.0)
+    air = np.array(
+        [(*_wind(plan, float(t + 0.5 * dd), float(h)), plan.env.density(float(h)))
+         for t, dd, h in zip(t0.tolist(), d.tolist(), h_mid.tolist(), strict=True)]
+    ).reshape(k, 4)  # fmt: skip
+    # node times within each piece: np.linspace(0, d, n + 1) on a ramp, d / 2 on a steady piece
+    nn = np.where(ramp, n + 1, 1)
+    piece = np.repeat(np.arange(k), nn)
+    i = np.arange(len(piece)) - np.repeat(np.cumsum(nn) - nn, nn)
+    step = (d / n)[piece]
+    tau = np.where(ramp[piece], i * step, 0.5 * d[piece])
+    last = ramp[piece] & (i == n[piece])
+    tau[last] = d[piece][last]
+    node = np.empty((len(piece), 10))
+    for c in range(3):
+        node[:, c] = v0[piece, c] + acc[piece, c] * tau
+        node[:, 3 + c] = acc[piece, c]
+    node[:, 6:10] = air[piece]
+    # intervals: between consecutive nodes of a ramp, the whole of a steady piece
+    first_node = np.cumsum(nn) - nn
+    m = np.where(ramp, n, 1)
+    ip = np.repeat(np.arange(k), m)
+    j = np.arange(len(ip)) - np.repeat(np.cumsum(m) - m, m)
+    node_at = first_node[ip] + j
+    r = ramp[ip]
+    iv = np.empty((len(ip), 5))
+    iv[:, 0] = np.where(r, t0[ip] + tau[node_at], t0[ip])
+    iv[:, 1] = np.where(r, tau[np.minimum(node_at + 1, len(tau) - 1)] - tau[node_at], d[ip])
+    iv[:, 2] = node_at
+    iv[:, 3] = r
+    iv[:, 4] = phase[ip]
+    return node, iv
 
 
 def power_timelines(spec: PlatformSpec, plans: Sequence[FlightPlan]) -> list[PowerTimeline]:
     """The :class:`PowerTimeline` of each plan flown by ``spec`` (one array call for all)."""
     per_plan = [_nodes(p) for p in plans]
-    blocks: list[np.ndarray] = []
-    mass: list[np.ndarray] = []
-    cda: list[np.ndarray] = []
-    for plan, (nodes, _) in zip(plans, per_plan, strict=True):
-        k = sum(len(x) for x in nodes)
-        blocks.extend(nodes)
-        mass.append(np.full(k, plan.mass_kg))
-        cda.append(np.full(k, plan.drag_area_m2))
-    allnodes = np.concatenate(blocks)
-    m = np.concatenate(mass)
+    allnodes = np.concatenate([nodes for nodes, _ in per_plan])
+    m = np.concatenate([np.full(len(nodes), p.mass_kg) for p, (nodes, _) in
+                        zip(plans, per_plan, strict=True)])  # fmt: skip
+    cda = np.concatenate([np.full(len(nodes), p.drag_area_m2) for p, (nodes, _) in
+                          zip(plans, per_plan, strict=True)])  # fmt: skip
     v = allnodes[:, 0:3]
     acc = allnodes[:, 3:6]
     v_air = v - allnodes[:, 6:9]
     rho = allnodes[:, 9]
-    drag = np.stack(
-        parasite_drag(v_air[:, 0], v_air[:, 1], v_air[:, 2], rho, np.concatenate(cda)), axis=-1
-    )
+    drag = np.stack(parasite_drag(v_air[:, 0], v_air[:, 1], v_air[:, 2], rho, cda), axis=-1)
     force = m[:, None] * (acc + np.array([0.0, 0.0, STANDARD_GRAVITY_MS2])) - drag
     nose = np.broadcast_to(np.array([1.0, 0.0]), (len(m), 2))  # yaw 0: nose east
     q = quasi_steady(spec, force, v_air, rho, nose)
@@ -214,12 +221,8 @@ def power_timelines(spec: PlatformSpec, plans: Sequence[FlightPlan]) -> list[Pow
     speed_node = np.sqrt(np.sum(v_air * v_air, axis=-1))
     out = []
     start = 0
-    for nodes, ivals in per_plan:
-        offs = np.cumsum([0, *(len(x) for x in nodes[:-1])]) + start
-        iv = np.concatenate(ivals)
-        first = np.concatenate(
-            [o + x[:, 2].astype(np.int64) for o, x in zip(offs, ivals, strict=True)]
-        )
+    for nodes, iv in per_plan:
+        first = start + iv[:, 2].astype(np.int64)
         second = first + iv[:, 3].astype(np.int64)
         out.append(
             PowerTimeline(
@@ -233,5 +236,5 @@ def power_timelines(spec: PlatformSpec, plans: Sequence[FlightPlan]) -> list[Pow
                 thrust_per_rotor_n=thrust_node[first],
             )
         )
-        start += sum(len(x) for x in nodes)
+        start += len(nodes)
     return out

@@ -151,10 +151,10 @@ def real_pack_replay(spec: PlatformSpec, temperature_c: float, log: pd.DataFrame
     if len(t) < 2:
         raise ValueError("real_pack_replay needs a log of at least 2 samples")
     bat = TheveninBattery(spec.battery, temperature_c)
-    volt, _, depleted, charge_as = bat.step_power_series(np.maximum(p[:-1], 0.0), np.diff(t))
-    n_ok = len(volt) if depleted else len(t)
-    t_dep = float(t[len(volt) - 1]) if depleted else math.nan
-    v_min = float(np.min(volt))
+    steps, depleted, charge_as = bat.step_power_series(np.maximum(p[:-1], 0.0), np.diff(t))
+    n_ok = len(steps) if depleted else len(t)
+    t_dep = float(t[len(steps) - 1]) if depleted else math.nan
+    v_min = float(np.min(steps[:, 0]))
     seg = 0.5 * (p[1:n_ok] + p[: n_ok - 1]) * np.diff(t[:n_ok])
     return PackReplay(
         depleted=depleted,
