@@ -222,7 +222,7 @@ rule exp1_envelope:
     output:
         envelope=f"{EXP1}/envelope.csv",
     params:
-        exp1=config["exp1"],
+        exp1={k: config["exp1"][k] for k in ("platform", "replay", "fit")},
         phases=config["data"]["phases"],
     log:
         f"{LOGS}/exp1/exp1_envelope.log",
