@@ -39,9 +39,35 @@ from typing import Literal
 import numpy as np
 import pandas as pd
 from numpy.typing import ArrayLike
-from scipy import interpolate, optimize
-from scipy import stats as sps
-from statsmodels.stats.weightstats import ttost_ind, ttost_paired
+
+
+class _Lazy:
+    """A module imported on first use: scipy's and statsmodels' imports cost ~0.5 s, which
+    every pipeline job importing this module would pay (most use only :func:`mape`)."""
+
+    def __init__(self, name: str) -> None:
+        self._name = name
+
+    def __getattr__(self, attr: str) -> object:
+        import importlib
+
+        return getattr(importlib.import_module(self._name), attr)
+
+
+interpolate = _Lazy("scipy.interpolate")
+optimize = _Lazy("scipy.optimize")
+sps = _Lazy("scipy.stats")
+_weightstats = _Lazy("statsmodels.stats.weightstats")
+
+
+def ttost_paired(*args: object, **kw: object) -> object:
+    """statsmodels' ``ttost_paired``."""
+    return _weightstats.ttost_paired(*args, **kw)
+
+
+def ttost_ind(*args: object, **kw: object) -> object:
+    """statsmodels' ``ttost_ind``."""
+    return _weightstats.ttost_ind(*args, **kw)
 
 __all__ = [
     "IntervalSummary",

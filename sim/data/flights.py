@@ -16,15 +16,14 @@ import os
 import zipfile
 from collections.abc import Iterator
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 import numpy as np
 import pandas as pd
-from scipy.spatial.transform import Rotation
 
-from sim.physics.constants import J_PER_WH
 from sim.data.download import MEMBER_PATTERN, flight_members
 from sim.data.errors import FlightFormatError
+from sim.physics.constants import J_PER_WH
 
 #: Columns of every flight CSV, in order (Rodrigues et al. 2021, README.txt of the dataset).
 RAW_COLUMNS: tuple[str, ...] = (
@@ -205,7 +204,7 @@ def energy_wh(t_s: np.ndarray, voltage_v: np.ndarray, current_a: np.ndarray) -> 
     return float(np.trapezoid(p, t) / J_PER_WH)
 
 
-def quaternion_rotation(df: pd.DataFrame) -> Rotation:
+def quaternion_rotation(df: pd.DataFrame) -> Any:
     """Body -> ENU rotation from the scalar-last quaternion columns ``qx, qy, qz, qw``."""
     q = np.array(df[["qx", "qy", "qz", "qw"]], dtype=float)
     norm = np.linalg.norm(q, axis=1)
@@ -213,6 +212,8 @@ def quaternion_rotation(df: pd.DataFrame) -> Rotation:
         raise FlightFormatError(
             f"flight {int(df['flight'].iloc[0])}: orientation quaternion missing or not unit"
         )
+    from scipy.spatial.transform import Rotation  # ~0.2 s to import: only for the attitudes
+
     return Rotation.from_quat(q / norm[:, None])
 
 

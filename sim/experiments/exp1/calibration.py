@@ -40,7 +40,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import least_squares
 
 from sim.experiments.exp1.states import state_model
 from sim.physics.aero import ideal_hover_power
@@ -327,6 +326,8 @@ def fit_calibration(
             if k in priors:
                 rows.append(np.array([(v - priors[k][0]) / priors[k][1]]))
         return np.concatenate(rows)
+
+    from scipy.optimize import least_squares  # ~0.25 s to import: only when fitting
 
     for it in range(reweight + 1):
         sol = least_squares(residuals, x0, bounds=(lo, hi), x_scale=hi - lo, diff_step=1e-4)
