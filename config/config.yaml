@@ -117,8 +117,10 @@ exp1:
   # (Flights whose log misses part of the mission cannot be replayed: data.floor.exclude_flags.)
   # Grouped K-fold: a group is one flight condition (speed, payload, altitude).
   folds: {k: 5, seed: 2026}
-  # Held-out flights of each fold are simulated in this many Snakemake jobs (per mode).
-  batches_per_fold: 2
+  # Held-out flights of each fold are simulated in this many Snakemake jobs (per mode); one job
+  # per fold and mode since the closed loop flies a batch in one compiled step per control step
+  # (a job's start-up, ~2 s, was most of its time). Results do not depend on it.
+  batches_per_fold: 1
   # Validation modes: replay = the log's timing and mean wind; plan = what a planner knows
   # (route, programmed speed/altitude, payload, the autopilot's learned timing) with the mean
   # measured wind; plan_calm = the same without wind.
@@ -183,10 +185,10 @@ exp1:
 # Closed-loop MuJoCo missions (model "sim") and the paper's Eqs. (3)-(9) (model "paper").
 exp2:
   # Missions per Snakemake job, flown as one lockstep batch (sim.flight.runner.simulate_batch):
-  # the per-vehicle cost falls with the batch size (python -m sim.bench: 7 missions/s at K = 8,
-  # 11 at 32, 14 at 128) and each job pays ~3 s of start-up; 64 leaves ~8-12 jobs per
-  # experiment and parameter set to balance over the cores. Results do not depend on it.
-  batch_size: 64
+  # Python is paid once per control step for the whole batch (python -m sim.bench), and each
+  # job pays ~2 s of start-up; 128 leaves 2-3 jobs per experiment and parameter set to balance
+  # over the cores. Results do not depend on it.
+  batch_size: 128
   # Choi 2026 sec. 2.2: 5 km straight line. The altitude is not stated there; 50 m is one of the
   # M100 test altitudes (sec. 2.1.1). Heading 0 = north (only matters with wind).
   # power_dt_s: the power chain is solved at the 10 Hz log rate rather than every 20 ms control
@@ -274,7 +276,7 @@ exp2:
 
 # Experiment 3: environmental penalties (Choi 2026 sec. 2.3 and 3.3, Table 3, Figure 3).
 exp3:
-  batch_size: 64                   # as exp2.batch_size
+  batch_size: 128                  # as exp2.batch_size
   # Mission and pack scaling are Experiment 2's (exp2.mission, exp2.capacity_factor): the calm
   # baselines are Experiment 2's missions.
   cases:                # Choi 2026 Figure 3 / Table 3
