@@ -2,10 +2,11 @@
 
 Quasi-steady model (default): a dense scan of the mission energy over the range of the speed
 grid (every ``SCAN_STEP_MS`` and every grid speed, all missions in one array call), then a
-bounded minimisation (``scipy.optimize.minimize_scalar``) of the model's energy around the best
-scan speed, to ``OPTIMUM_XTOL_MS``; the interval within the tolerance is bracketed on the scan
-and its ends found by root finding (``scipy.optimize.brentq``) on the same energy.  No spline:
-the model itself is minimised.
+bounded minimisation (Brent's, :func:`sim.analysis.scalar.minimize_bounded`) of the model's
+energy around the best scan speed, to ``OPTIMUM_XTOL_MS``; the interval within the tolerance is
+bracketed on the scan and its ends found by root finding (Brent's,
+:func:`sim.analysis.scalar.root_bracketed`) on the same energy.  No spline: the model itself is
+minimised.
 
 Closed loop: every grid speed is flown in MuJoCo, a cubic spline through the energies is
 minimised (:func:`sim.analysis.stats.spline_optimum`), the interval read on the spline.
@@ -195,7 +196,7 @@ def _optimal_qs(
     tolerance: float,
     progress: Callable[[int, int], None] | None,
 ) -> OptimalSpeed:
-    from scipy.optimize import brentq, minimize_scalar
+    from sim.analysis.scalar import minimize_bounded, root_bracketed  # no scipy: ~0.3 s import
 
     speeds = scan_speeds(grid)
     reqs = [at(v) for v in [*speeds, req.speed_ms]]
@@ -225,9 +226,8 @@ def _optimal_qs(
         return _energy_wh(at(v))
 
     if interior:
-        r = minimize_scalar(energy, bounds=(s[k - 1], s[k + 1]), method="bounded",
-                            options={"xatol": OPTIMUM_XTOL_MS})  # fmt: skip
-        v_opt, e_min = (float(r.x), float(r.fun)) if r.fun <= e[k] else (s[k], e[k])
+        x, fx = minimize_bounded(energy, float(s[k - 1]), float(s[k + 1]), OPTIMUM_XTOL_MS)
+        v_opt, e_min = (float(x), float(fx)) if fx <= e[k] else (s[k], e[k])
     else:
         v_opt, e_min = float(s[k]), float(e[k])
     thr = e_min * (1.0 + tolerance)
@@ -240,7 +240,7 @@ def _optimal_qs(
         if not (0 <= j < len(s) and np.isfinite(e[j])):
             return float(s[i])
         a, b = sorted((float(s[i]), float(s[j])))
-        return float(brentq(lambda v: energy(v) - thr, a, b, xtol=OPTIMUM_XTOL_MS))
+        return float(root_bracketed(lambda v: energy(v) - thr, a, b, OPTIMUM_XTOL_MS))
 
     lo, hi = edge(-1), edge(+1)
     lo, hi = min(lo, v_opt), max(hi, v_opt)
