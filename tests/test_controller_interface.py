@@ -41,7 +41,7 @@ def test_interpreted_and_compiled_cascade_give_the_same_bits() -> None:
         for fn in (kernels.cascade_update, compiled):
             rec = ctl.record()
             out = np.zeros(4)
-            fn(rec[()], p, v, rmat, w, ref, 0.3, True, out)
+            fn(rec[()], p, v, rmat, w, ref, 0.3, True, False, out)
             outs.append((out, rec["integral"].copy(), bool(rec["saturated"])))
         np.testing.assert_array_equal(outs[0][0], outs[1][0])
         np.testing.assert_array_equal(outs[0][1], outs[1][1])
@@ -58,8 +58,8 @@ BOOST_DTYPE = np.dtype([*kernels.CASCADE_DTYPE.descr, ("boost", np.float64)])
 
 
 @jit.kernel
-def _boost_update(c, p, v, rmat, w, ref, yaw_ref, integrate, out):
-    st = kernels.cascade_update(c, p, v, rmat, w, ref, yaw_ref, integrate, out)
+def _boost_update(c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out):
+    st = kernels.cascade_update(c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out)
     for i in range(c["n_rotors"]):
         out[i] = min(out[i] * (1.0 + c["boost"]), c["max_thrust_n"])
     return st

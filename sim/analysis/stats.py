@@ -69,6 +69,7 @@ def ttost_ind(*args: object, **kw: object) -> object:
     """statsmodels' ``ttost_ind``."""
     return _weightstats.ttost_ind(*args, **kw)
 
+
 __all__ = [
     "IntervalSummary",
     "SplineOptimum",

@@ -22,6 +22,9 @@ control allocation), all run at the same control rate with a zero-order hold in 
    priority (the collective is shifted, then the roll/pitch part scaled), yaw gets what is
    left (PX4's default "airmode off" desaturation order).  Collective thrust is the projection
    of ``f`` on the current body z axis (PX4 does the same).
+7. ground contact while landing (``grounded``, PX4's "flying but ground contact"): steps 1-2
+   are skipped and the integrals reset; ``f`` is vertical at the minimum collective, so the
+   vehicle stands level on its feet at idle thrust until the land detector disarms it.
 
 Gain derivation (``ControllerGains.from_platform``).  The motor is a first-order lag with time
 constant ``tau_m`` and the controller adds half a control period of zero-order-hold delay, so
@@ -214,7 +217,8 @@ class Controller(ABC):
 
     ``update(t, state, flat_output)`` runs one control step for this vehicle: ``state`` has the
     position ``x`` (world ENU, m), velocity ``v`` (m/s), body-to-world rotation ``R`` (row-major
-    9 floats, MuJoCo's ``xmat``), body rates ``w`` (rad/s) and ``on_ground``; ``flat_output``
+    9 floats, MuJoCo's ``xmat``), body rates ``w`` (rad/s), ``on_ground`` (ground contact) and
+    ``grounded`` (ground contact while landing, latched until disarmed); ``flat_output``
     the set-point ``x``, ``x_dot``, ``x_ddot`` (world) and ``yaw`` (rad, from east,
     counter-clockwise). It returns the per-rotor thrust commands (N).
 
@@ -252,6 +256,7 @@ class Controller(ABC):
             ref,
             float(flat_output.get("yaw", 0.0)),
             not bool(state.get("on_ground", False)),
+            bool(state.get("grounded", False)),
             out,
         )
         return out.tolist()

@@ -104,7 +104,7 @@ VEHICLE_DTYPE = np.dtype(
         ("rho", F8), ("volt", F8), ("amp", F8), ("p_el", F8), ("shaft", F8), ("depleted", F8),
         ("e_ctrl", F8), ("p_prev", F8), ("max_err2", F8), ("land_timer", F8),
         ("touch_t", F8), ("armed_t", F8), ("touch_x", F8), ("touch_y", F8), ("t_end_idle", F8),
-        ("ctrl_on", F8), ("checkpoint", np.int64),
+        ("ctrl_on", F8), ("checkpoint", np.int64), ("ground_contact", F8),
         # Dryden turbulence state (sim.physics.atmosphere.WindField)
         ("turb_t", F8), ("xu", F8), ("xv1", F8), ("xv2", F8), ("xw1", F8), ("xw2", F8),
     ]
@@ -175,7 +175,7 @@ def mix(c, collective, tx, ty, tz, out):
 
 
 @jit.kernel
-def cascade_update(c, p, v, rmat, w, ref, yaw_ref, integrate, out):
+def cascade_update(c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out):
     """The whole cascade for one vehicle (:mod:`sim.flight.control`); returns the thrust
     saturation (also in ``c["saturated"]``).
 
@@ -183,7 +183,11 @@ def cascade_update(c, p, v, rmat, w, ref, yaw_ref, integrate, out):
     and velocity (first 3 entries), ``rmat`` (9,) body-to-world rotation row-major, ``w`` (3,)
     body rates, ``ref`` (9,) set-point (position, velocity, acceleration), ``yaw_ref`` the
     commanded yaw, ``integrate`` False freezes the integrals (on the ground), ``out`` the rotor
-    thrusts (first ``c["n_rotors"]``).
+    thrusts (first ``c["n_rotors"]``). ``grounded``: the landing vehicle has touched the ground
+    (PX4's "flying but ground contact"): the position and velocity loops are off, the integrals
+    are reset, the thrust vector is vertical at the minimum collective (``f_min``), so the
+    attitude loop holds the vehicle level on its feet at idle thrust until the land detector
+    disarms it.
     """
     kp_xy, kp_z, kv_xy, kv_z = c["kp_xy"], c["kp_z"], c["kv_xy"], c["kv_z"]
     ki_xy, ki_z, m = c["ki_xy"], c["ki_z"], c["mass_kg"]
@@ -210,6 +214,19 @@ def cascade_update(c, p, v, rmat, w, ref, yaw_ref, integrate, out):
     fx = m * (ref[6] + kv_xy * ex + ki_xy * integ[0])
     fy = m * (ref[7] + kv_xy * ey + ki_xy * integ[1])
     fz = m * (ref[8] + kv_z * ez + ki_z * integ[2] + GRAVITY_MS2)
+    if grounded:
+        # Ground contact while landing (PX4 MulticopterPositionControl, flying_but_ground_contact:
+        # empty set-point, a large downward acceleration so the thrust sits at its minimum, no
+        # horizontal correction, resetIntegral). Without it the cascade kept ~0.8 of hover thrust
+        # and its position/wind corrections on a vehicle standing on its downwind feet: thrust
+        # through the CoM then tips it over those feet (issue 20: octocopter, 5 m/s crosswind).
+        fx = 0.0
+        fy = 0.0
+        fz = f_min
+        integ[0] = 0.0
+        integ[1] = 0.0
+        integ[2] = 0.0
+        integrate = False
     st = False
     if fz < f_min:
         fz = f_min
@@ -292,9 +309,9 @@ def register_controller(dtype: np.dtype, update: Callable) -> None:
         _overload_controller()
 
 
-def controller_update(c, p, v, rmat, w, ref, yaw_ref, integrate, out):
+def controller_update(c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out):
     """The update of the controller whose record ``c`` is (:func:`register_controller`)."""
-    return _UPDATES[c.dtype](c, p, v, rmat, w, ref, yaw_ref, integrate, out)
+    return _UPDATES[c.dtype](c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out)
 
 
 register_controller(CASCADE_DTYPE, cascade_update)
@@ -308,10 +325,10 @@ def _overload_controller() -> None:
     from numba.extending import overload
     from numba.np.numpy_support import as_dtype
 
-    def typer(c, p, v, rmat, w, ref, yaw_ref, integrate, out):
+    def typer(c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out):
         update = _UPDATES[as_dtype(c)]
-        return lambda c, p, v, rmat, w, ref, yaw_ref, integrate, out: update(
-            c, p, v, rmat, w, ref, yaw_ref, integrate, out
+        return lambda c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out: update(
+            c, p, v, rmat, w, ref, yaw_ref, integrate, grounded, out
         )
 
     overload(controller_update)(typer)
@@ -454,6 +471,10 @@ def vehicle_step(t, cdt, log_now, power_now, pdt, V, C, chain, q, qv, r, act, nc
         if on_ground and ph != TAKEOFF and ph != LAND:
             V["status"] = C_GND
             return
+        if ph == LAND and on_ground:
+            # ground contact while landing, latched until the land detector disarms: the
+            # controller idles the thrust and stops correcting (cascade_update's ``grounded``)
+            V["ground_contact"] = 1.0
         tol = V["land_tol"]
         if ph == LAND and on_ground and -tol < vz < tol:
             V["land_timer"] += cdt
@@ -468,7 +489,8 @@ def vehicle_step(t, cdt, log_now, power_now, pdt, V, C, chain, q, qv, r, act, nc
         else:
             V["land_timer"] = 0.0
         if V["touch_t"] != V["touch_t"]:
-            controller_update(C, q, qv, r, qv[3:6], ref, 0.0, not on_ground, ctrl)
+            controller_update(C, q, qv, r, qv[3:6], ref, 0.0, not on_ground,
+                              V["ground_contact"] != 0.0, ctrl)  # fmt: skip
             V["ctrl_on"] = 1.0
             if ph == LAND and t > V["t_limit"]:
                 V["status"] = C_NOTD

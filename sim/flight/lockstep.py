@@ -41,7 +41,11 @@ Per control step (period ``SimConfig.control_dt_s``), for every vehicle still fl
    reached within ``waypoint_grace_s`` of its scheduled time, ground contact outside take-off
    and landing, no touchdown within ``landing_timeout_s``, battery depleted, time limit) ->
    ``Result(success=False, status=..., reason=...)``;
-5. set-point, controller -> rotor thrust commands -> ``data.ctrl``;
+5. set-point, controller -> rotor thrust commands -> ``data.ctrl``; from the first ground
+   contact of the landing phase on, the controller idles the thrust and stops correcting
+   (PX4's ground-contact handling; :func:`sim.flight.kernels.cascade_update`, ``grounded``)
+   until the land detector (contact with |vz| below ``land_detect_speed_ms`` for
+   ``land_detect_s``) disarms the motors;
 6. body parasite drag ``-1/2 rho Cd A |v_rel| v_rel`` plus the rotors' in-plane force (profile
    H-force and rotor drag) -> ``data.xfrc_applied`` (world-frame force at the CoM);
 7. every ``log_dt_s`` (10 Hz, like the Rodrigues data) one row into the log;
