@@ -58,7 +58,10 @@ def test_extended_optimum_recovers_the_minimum_of_an_exact_quasi_steady_curve():
         )
     out = extended_optimum(rows, ENV, H, {"max_speed_ms": 80.0, "step_ms": 0.5})
     assert out["extended_fit_max_err_pct"] < 1e-8
-    fine = np.arange(2.0, out["v_max_feasible_ms"], 0.001)
+    # brute force: a 0.1 m/s scan of the whole range, then 1 mm/s around its minimum
+    coarse = np.arange(2.0, out["v_max_feasible_ms"], 0.1)
+    c = int(np.argmin([parts(float(v))[2] for v in coarse]))
+    fine = np.arange(coarse[max(c - 1, 0)], coarse[min(c + 1, len(coarse) - 1)], 0.001)
     e = [parts(float(v))[2] for v in fine]
     k = int(np.argmin(e))
     assert out["extended_interior"] and out["v_opt_extended_ms"] > 16.0

@@ -16,10 +16,8 @@ Z0 = 0.15
 def _sample(traj, dt=0.01, t_end=None):
     t_end = traj.end_time if t_end is None else t_end
     ts = np.arange(0.0, t_end + dt / 2, dt)
-    traj.reset()
-    out = [traj.sample(float(t)) for t in ts]
-    ref = np.array([o[0] for o in out])
-    ph = [PHASES[o[1]] for o in out]
+    ref, codes = traj.sample_array(ts)  # elementwise: each time's set-point as sample() gives
+    ph = [PHASES[k] for k in codes.tolist()]
     return ts, ref, ph
 
 
