@@ -100,11 +100,13 @@ def batched(
     config: SimConfig,
     bare: float,
     sizes: Sequence[int] = BATCH_SIZES,
+    bare_steps: int = 200_000,
 ) -> dict[str, dict[str, float]]:
     """Missions per second serial vs lockstep, and the per-vehicle loop cost, per batch size.
 
     The K missions differ in their turbulence seed only (with turbulence off they fly the same
-    trajectory; the cost per step is the same for any mission).
+    trajectory; the cost per step is the same for any mission). Each ratio is against a bare
+    ``mj_step`` rate measured just before that batch (a shared machine's speed drifts).
     """
     serial: dict[str, float] = {}
     per_s: dict[str, float] = {}
@@ -115,11 +117,13 @@ def batched(
     wall = time.perf_counter() - t0
     serial_rate = SERIAL_MISSIONS / wall
     serial_steps = sum(r.extra["physics_steps"] for r in alone) / wall
+    bares: dict[str, float] = {}
     for k in sizes:
         serial[str(k)] = serial_rate
         if k == 1:  # a batch of one is the serial run
-            per_s["1"], steps["1"] = serial_rate, serial_steps
+            per_s["1"], steps["1"], bares["1"] = serial_rate, serial_steps, bare
             continue
+        bares[str(k)] = bare_steps_per_s(platform, payload_kg, config.physics_dt_s, bare_steps)
         jobs = [Job(platform, mission, Environment(), s, payload_kg, config) for s in range(k)]
         t0 = time.perf_counter()
         res = simulate_batch(jobs)
@@ -130,7 +134,8 @@ def batched(
         "missions_per_s_serial": serial,
         "missions_per_s_batched": per_s,
         "batched_steps_per_s": steps,
-        "batched_ratio": {k: v / bare for k, v in steps.items()},
+        "batched_ratio": {k: v / bares[k] for k, v in steps.items()},
+        "bare_steps_per_s_before": bares,
     }
 
 
@@ -163,7 +168,7 @@ def run(
         t0 = time.perf_counter()
         simulate_many(jobs, workers=workers)
         per_s[str(workers)] = missions / (time.perf_counter() - t0)
-    lock = batched(platform, payload_kg, short, cfg, bare, batch_sizes)
+    lock = batched(platform, payload_kg, short, cfg, bare, batch_sizes, bare_steps)
     ratios = lock["batched_ratio"]
     big = {k: v for k, v in ratios.items() if int(k) >= 32}
     targets: dict[str, dict[str, object]] = {
