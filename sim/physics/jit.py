@@ -42,6 +42,7 @@ __all__ = [
     "COMPILE_AFTER",
     "compiled",
     "elementwise",
+    "expect_work",
     "is_compiled",
     "kernel",
     "njit",
@@ -102,6 +103,13 @@ def _mode() -> str:
 def is_compiled() -> bool:
     """Whether this process has switched to compiled kernels."""
     return _state["numba"] is not None
+
+
+def expect_work() -> None:
+    """Declare that this process will do much work (a calibration, thousands of missions): the
+    kernels run compiled from now on, without the interpreted start (``UAV_ENERGY_JIT=0`` still
+    wins)."""
+    _state["work"] = max(_state["work"], COMPILE_AFTER)
 
 
 def use_compiled(work: int) -> bool:
@@ -210,9 +218,10 @@ class _Elementwise:
                 size = max(size, int(np.size(a)))
         if size == 0:  # scalars: one interpreted call costs what a compiled one does
             return np.float64(self.fn(*(float(a) for a in args)))
+        arrays = [np.asarray(a, dtype=float) for a in args]  # the one compiled signature
         if use_compiled(size):
-            return self._compiled()(*args)
-        out = self._py(*(np.asarray(a, dtype=float) for a in args))
+            return self._compiled()(*arrays)
+        out = self._py(*arrays)
         return np.asarray(out, dtype=float)[()] if isinstance(out, np.ndarray) else np.float64(out)
 
 

@@ -226,9 +226,18 @@ def _optimal(ctx: _Context, m: Mapping[str, Any], req: Request) -> Estimate:
     return o.estimate_at_opt
 
 
+#: Rows of a chunk from which its worker runs the physics compiled from the start
+#: (:func:`sim.physics.jit.expect_work`): numba's start-up (~1 s) against ~0.1 ms per mission.
+BULK_COMPILED_ROWS = 500
+
+
 def _run_chunk(args: tuple[list[tuple[int, dict[str, Any]]], str, Any, str]) -> list[dict]:
     """Answers of one chunk of ``(row number, row)`` (runs in a worker process)."""
+    from sim.physics import jit
+
     rows, base, calibration, model = args
+    if len(rows) >= BULK_COMPILED_ROWS:
+        jit.expect_work()  # thousands of missions: the compiled kernels pay for their start-up
     ctx = _Context(pathlib.Path(base), calibration, model)
     parsed: list[dict[str, Any] | None] = []
     outs: list[Estimate | PlannerError | None] = []

@@ -42,6 +42,7 @@ import numpy as np
 import pandas as pd
 
 from sim.experiments.exp1.states import state_model
+from sim.physics import jit
 from sim.physics.aero import ideal_hover_power
 from sim.physics.constants import J_PER_WH, STANDARD_GRAVITY_MS2
 from sim.physics.power_chain import rotor_shaft_power
@@ -328,6 +329,8 @@ def fit_calibration(
         return np.concatenate(rows)
 
     from scipy.optimize import least_squares  # ~0.25 s to import: only when fitting
+
+    jit.expect_work()  # hundreds of model evaluations over every state: compiled kernels
 
     for it in range(reweight + 1):
         sol = least_squares(residuals, x0, bounds=(lo, hi), x_scale=hi - lo, diff_step=1e-4)
