@@ -111,7 +111,7 @@ def test_vortex_ring_treatment_continuous_and_bounded() -> None:
     xs = np.linspace(-5.0, 2.0, 7001)
     ms = np.linspace(0.0, 2.0, 201)
     for m in ms:
-        r = np.array([induced_velocity_ratio(float(x), float(m)) for x in xs])
+        r = induced_velocity_ratio(xs, float(m))  # elementwise: each the scalar call's value
         assert np.all(np.isfinite(r)) and np.all(r > 0) and np.all(r < 2.0)
         # continuity in x on a 1e-3 grid (the windmill root has a square-root, infinite-slope
         # join at x = -2, hence the absolute bound; steepest elsewhere is slope ~4.1)
@@ -122,7 +122,7 @@ def test_vortex_ring_treatment_continuous_and_bounded() -> None:
         )
         assert abs(lo - hi) < 1e-3
     for x in (-3.0, -2.0, -1.8, -1.0, -0.2):
-        r = np.array([induced_velocity_ratio(x, float(m)) for m in ms])
+        r = induced_velocity_ratio(x, ms)
         assert np.max(np.abs(np.diff(r))) < 6.0 * (ms[1] - ms[0])
 
 
