@@ -6,6 +6,7 @@ in full (the reference) and with the window, on platforms, speeds and winds of t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -15,11 +16,12 @@ from sim.experiments.exp23.points import Point, Scenario
 from sim.experiments.exp23.run import run_point
 from sim.experiments.exp23.shortcut import CruiseWindow, _cruise_s, extend, shortened
 from sim.flight.mission import StraightMission
-from sim.flight.runner import simulate
+from sim.flight.runner import SimConfig, simulate
 from sim.physics.atmosphere import Environment
 from sim.vehicle.spec import load_platform
 
 SMALL = CruiseWindow(settle_s=30.0, window_s=10.0, min_cut_s=1.0)
+CFG = SimConfig(power_dt_s=0.1)
 
 
 def test_the_cut_is_a_multiple_of_the_log_period_and_keeps_settle_plus_window() -> None:
@@ -41,12 +43,13 @@ def flown():
     short, delta = shortened(full, SMALL)
     spec = load_platform("iris")
     env = Environment(wind_enu_ms=(0.0, -3.0, 0.0))
-    return spec, full, delta, simulate(spec, short, env, 0, 0.3), simulate(spec, full, env, 0, 0.3)
+    res = simulate(spec, short, env, 0, 0.3, config=CFG)
+    return spec, full, delta, res, simulate(spec, full, env, 0, 0.3, config=CFG)
 
 
 def test_extension_adds_the_window_power_over_the_cut(flown) -> None:
     spec, full, delta, res, ref = flown
-    ext = extend(res, spec, full, delta, SMALL)
+    ext = extend(res, spec, full, delta, SMALL, 25.0, CFG)
     p = ext.extra["cruise_window_power_w"]
     assert ext.energy_wh == pytest.approx(res.energy_wh + p * delta / 3600.0, rel=1e-12)
     assert ext.phase_energy_wh["cruise"] == pytest.approx(
@@ -66,9 +69,11 @@ def test_extension_adds_the_window_power_over_the_cut(flown) -> None:
 
 def test_a_failed_flight_is_not_extended(flown) -> None:
     spec, full, delta, _, _ = flown
-    failed = simulate(spec, full, Environment(), 0, 0.3, gain_scale=40.0)
+    failed = simulate(spec, full, Environment(), 0, 0.3, gain_scale=40.0, config=CFG)
     assert not failed.success
-    assert extend(failed, spec, full, delta, SMALL) is failed
+    assert extend(failed, spec, full, delta, SMALL, 25.0, CFG) is failed
+    with pytest.raises(ValueError, match="log rate"):
+        extend(failed, spec, full, delta, SMALL, 25.0, SimConfig())
 
 
 MISSION = {"distance_m": 1000.0, "altitude_m": 20.0, "heading_deg": 0.0, "power_dt_s": 0.1}
@@ -89,6 +94,28 @@ def test_turbulent_points_and_exact_fly_in_full() -> None:
             assert with_w["energy_wh"] != exact["energy_wh"]  # the window was used
             # (a window much shorter than the configured one: the transient is not quite gone)
             assert with_w["energy_wh"] == pytest.approx(exact["energy_wh"], rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    ("share", "where"), [(0.16, "in the cut cruise"), (0.2, "after it"), (0.11, "short fails")]
+)
+def test_a_flown_pack_at_its_cut_off_ends_the_flight_where_the_full_one_ends(share, where) -> None:
+    """A cold, small pack reaches its cut-off in the part of the cruise that was cut (found by
+    replaying the pack on the extended power), after it, or already in the short flight after
+    its cut cruise (then the point is flown again in full): the same verdict, time and charge
+    as the full flight, to the printed digit."""
+    iris = load_platform("iris")
+    small = dataclasses.replace(
+        iris,
+        battery=dataclasses.replace(iris.battery, capacity_ah=iris.battery.capacity_ah * share),
+    )
+    pt = Point("iris", 0.3, 10.0, Scenario("cold", temperature_c=0.0, wind_along_ms=-5.0))
+    full = run_point(pt, MISSION, 1.0, spec=small, window=None)
+    short = run_point(pt, MISSION, 1.0, spec=small, window=SMALL)
+    assert full["exit_status"] == "battery_depleted" and math.isnan(full["energy_wh"]), where
+    assert "capacity_x1: battery depleted at t=" in full["infeasible_reason"]
+    for k in ("feasible", "exit_status", "battery", "infeasible_reason"):
+        assert short[k] == full[k], (where, k)
 
 
 # 5 km missions of the sweep: (platform, payload, speed, wind along, wind across)

@@ -44,7 +44,7 @@ import numpy as np
 import pandas as pd
 
 from sim.experiments.exp23.points import Point, wind_enu
-from sim.experiments.exp23.shortcut import CruiseWindow, extend, shortened
+from sim.experiments.exp23.shortcut import CruiseWindow, cruise_end_s, extend, shortened
 from sim.flight.mission import StraightMission
 from sim.flight.runner import Job, Result, SimConfig, simulate_batch
 from sim.flight.status import ExitStatus
@@ -199,8 +199,9 @@ def _job(
     window: CruiseWindow | None = None,
 ) -> _Flown:
     """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``),
-    with its cruise cut to the steady-cruise ``window`` unless it is turbulent
-    (:mod:`sim.experiments.exp23.shortcut`; ``None``: flown in full)."""
+    with its cruise cut to the steady-cruise ``window`` unless it is turbulent or its power
+    chain is not at the log rate (:mod:`sim.experiments.exp23.shortcut`; ``None``: flown in
+    full)."""
     if not (math.isfinite(capacity_factor) and capacity_factor >= 1.0):
         raise ValueError(f"capacity_factor must be >= 1, got {capacity_factor!r}")
     env = environment_for(point, float(mission_cfg["heading_deg"]))
@@ -210,8 +211,10 @@ def _job(
         altitude_m=float(mission_cfg["altitude_m"]),
         heading_deg=float(mission_cfg["heading_deg"]),
     )
+    cfg = SimConfig(power_dt_s=mission_cfg.get("power_dt_s"))
     flown, cut = mission, None
-    if window is not None and env.turbulence_sigma_ms == 0.0:
+    at_log_rate = cfg.power_dt_s is not None and abs(cfg.power_dt_s - cfg.log_dt_s) < 1e-12
+    if window is not None and env.turbulence_sigma_ms == 0.0 and at_log_rate:
         short = shortened(mission, window)
         if short is not None:
             flown, cut = short
@@ -221,16 +224,19 @@ def _job(
         env,
         seed=point.seed,
         payload_kg=point.payload_kg,
-        config=SimConfig(power_dt_s=mission_cfg.get("power_dt_s")),
+        config=cfg,
     )
     return _Flown(job, env, mission, cut, window)
 
 
-def _result(f: _Flown, spec: PlatformSpec, res: Result) -> Result:
+def _result(f: _Flown, res: Result) -> Result:
     """The full mission's result (the short flight's, extended by its steady cruise)."""
     if f.cut is None or f.window is None:
         return res
-    return extend(res, spec, f.mission, f.cut, f.window)
+    flown, cfg = f.job.platform, f.job.config  # the flown (scaled) pack: the extension checks it
+    if not isinstance(flown, PlatformSpec) or cfg is None:  # pragma: no cover - _job makes both
+        raise TypeError("a shortened job carries its platform spec and its SimConfig")
+    return extend(res, flown, f.mission, f.cut, f.window, f.env.temperature_c, cfg)
 
 
 def _row(
@@ -318,9 +324,8 @@ def run_point(
     window (:mod:`sim.experiments.exp23.shortcut`), ``None`` flies the whole cruise.
     """
     spec = spec if spec is not None else spec_for(point, realistic)
-    f = _job(point, mission_cfg, capacity_factor, spec, window)
-    res = simulate_batch([f.job], infeasible="result")[0]
-    return _row(point, f.env, capacity_factor, spec, _result(f, spec, res))
+    f, res = _fly([point], mission_cfg, capacity_factor, {point.key: spec}, window)[0]
+    return _row(point, f.env, capacity_factor, spec, res)
 
 
 def run_batch(
@@ -341,17 +346,38 @@ def run_batch(
         k: spec_for(p, realistic)
         for k, p in {(p.parameter_set, p.platform): p for p in pts}.items()
     }
-    made = [
-        _job(p, mission_cfg, capacity_factor, specs[p.parameter_set, p.platform], window)
-        for p in pts
+    by_key = {p.key: specs[p.parameter_set, p.platform] for p in pts}
+    flown = _fly(pts, mission_cfg, capacity_factor, by_key, window)
+    rows = [
+        _row(p, f.env, capacity_factor, by_key[p.key], res)
+        for p, (f, res) in zip(pts, flown, strict=True)
     ]
-    results = simulate_batch([f.job for f in made], infeasible="result")
-    rows = []
-    for p, f, res in zip(pts, made, results, strict=True):
-        spec = specs[p.parameter_set, p.platform]
-        full = _result(f, spec, res)
-        rows.append(_row(p, f.env, capacity_factor, spec, full))
     return pd.DataFrame(rows, columns=ROW_COLUMNS)
+
+
+def _fly(
+    pts: Sequence[Point],
+    mission_cfg: Mapping[str, Any],
+    capacity_factor: float,
+    specs: Mapping[str, PlatformSpec],
+    window: CruiseWindow | None,
+) -> list[tuple[_Flown, Result]]:
+    """Each point's job and full-mission result, flown in one lockstep batch. A shortened
+    flight that failed after its cut cruise (where it no longer flies the full mission: a pack
+    at its cut-off in the descent, say) is flown again in full, in a second batch."""
+    made = [_job(p, mission_cfg, capacity_factor, specs[p.key], window) for p in pts]
+    results = simulate_batch([f.job for f in made], infeasible="result")
+    again = [
+        i for i, (f, r) in enumerate(zip(made, results, strict=True))
+        if f.cut is not None and not r.success and r.status is not ExitStatus.INFEASIBLE
+        and len(r.log) and float(r.log["t_s"].iloc[-1]) >= cruise_end_s(f.job.mission) - 1e-9
+    ]  # fmt: skip
+    if again:
+        redo = [_job(pts[i], mission_cfg, capacity_factor, specs[pts[i].key], None) for i in again]
+        for i, f, r in zip(again, redo, simulate_batch([f.job for f in redo], "result"),
+                           strict=True):  # fmt: skip
+            made[i], results[i] = f, r
+    return [(f, _result(f, r)) for f, r in zip(made, results, strict=True)]
 
 
 def run_batch_job(

@@ -11,15 +11,19 @@ rest of a 2500-s cruise buys nothing, so such a point is flown with its cruise c
 - the short mission is the full one with the cruise ``delta_s`` shorter (``delta_s`` a multiple
   of the 10 Hz log period), so it flies the full mission's set-points, bit for bit, until its
   deceleration starts; deceleration, descent and landing then start from the same steady
-  state, ``delta_s`` later in the full mission;
+  state, ``delta_s`` later in the full mission; a short flight that fails after that point
+  (where it no longer is the full flight) is flown again in full
+  (:func:`sim.experiments.exp23.run.run_batch`);
 - the log gets, after the last cruise sample, ``delta_s`` of samples at the log rate holding
   the means of the last ``window_s`` of cruise (positions advanced along the track at the ground
   speed), and every later sample moves ``delta_s`` later and ``v delta_s`` along the track. The
   Eq. (1) energy is then exactly the short flight's plus the window's mean power times
   ``delta_s``; phase energies, durations, the mean cruise airspeed and the real-pack replay are
-  computed from the extended log as for a full flight. (Battery voltage, current and state of
-  charge of the added and later samples are the short flight's: the flown pack is the scaled
-  one; the real pack is replayed on the power.)
+  computed from the extended log as for a full flight;
+- the flown pack (the scaled one of Experiments 2-3) is replayed on the extended power, step for
+  step as the loop steps it at the log rate: its voltage, current and state of charge fill the
+  added and later samples, and where it reaches its cut-off (a cold pack under load can, long
+  before it is empty) the full flight would have stopped, and so does the result.
 
 The error against the full flight is measured on every platform, parameter set, speed and wind
 of the sweep (``python -m sim.experiments.exp23.shortcut``, README) and by ``tests/test_shortcut``
@@ -38,16 +42,18 @@ import numpy as np
 
 from sim.flight.lockstep import assemble
 from sim.flight.mission import PHASE_CODE, StraightMission
-from sim.flight.result import LOG_COLUMNS, Result
+from sim.flight.result import LOG_COLUMNS, Result, SimConfig
+from sim.flight.status import ExitStatus
+from sim.physics.battery import TheveninBattery
 from sim.physics.constants import J_PER_WH
 from sim.vehicle.spec import PlatformSpec
 
-__all__ = ["CruiseWindow", "extend", "shortened"]
+__all__ = ["CruiseWindow", "compare", "cruise_end_s", "extend", "shortened"]
 
 _CRUISE = PHASE_CODE["cruise"]
 _T, _X, _Y = (LOG_COLUMNS.index(c) for c in ("t_s", "x", "y"))
 _XR, _YR = (LOG_COLUMNS.index(c) for c in ("x_ref", "y_ref"))
-_P = LOG_COLUMNS.index("power_w")
+_P, _V, _I, _SOC = (LOG_COLUMNS.index(c) for c in ("power_w", "voltage_v", "current_a", "soc"))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,6 +80,13 @@ def _cruise_s(mission: StraightMission) -> float:
     return sum(p.duration for p in pieces if p.phase == _CRUISE)
 
 
+def cruise_end_s(mission: Any) -> float:
+    """When the cruise set-point of ``mission`` ends (its deceleration starts), s: a shortened
+    mission flies the full one, bit for bit, until then."""
+    pieces = mission.build(0.0).pieces()
+    return max(p.t0 + p.duration for p in pieces if p.phase == _CRUISE)
+
+
 def shortened(
     mission: StraightMission, window: CruiseWindow
 ) -> tuple[StraightMission, float] | None:
@@ -96,9 +109,20 @@ def extend(
     mission: StraightMission,
     delta_s: float,
     window: CruiseWindow,
+    temperature_c: float,
+    cfg: SimConfig,
 ) -> Result:
     """The result of the full ``mission`` from that of its :func:`shortened` form (module
-    docstring); a failed or cruise-less flight is returned as it is."""
+    docstring); a failed or cruise-less flight is returned as it is.
+
+    ``spec`` is the flown platform (its pack), ``temperature_c`` the flight's, ``cfg`` its
+    settings (the power chain at the log rate, ``power_dt_s == log_dt_s``). The flown pack is
+    replayed on the extended power, step for step as the closed loop steps it: where it reaches
+    its cut-off in the added or a later part, the full flight would have ended there, and so
+    does the result (``BATTERY_DEPLETED``, the log cut at that step).
+    """
+    if cfg.power_dt_s is None or abs(cfg.power_dt_s - cfg.log_dt_s) > 1e-12:
+        raise ValueError("extend needs the power chain at the log rate (power_dt_s = log_dt_s)")
     log = res.log
     phase = log["phase"].cat.codes.to_numpy(np.int64) if len(log) else np.empty(0, np.int64)
     cruise = np.flatnonzero(phase == _CRUISE)
@@ -129,8 +153,28 @@ def extend(
     ext = np.concatenate([arr[: e + 1], add, later])
     phases = np.concatenate([phase[: e + 1], np.full(n_add, _CRUISE), phase[e + 1 :]])
     extra = {**res.extra, "cruise_cut_s": float(delta_s), "cruise_window_power_w": p_mean}
-    touch = res.extra.get("touchdown_t_s", math.nan)
-    extra["touchdown_t_s"] = touch + delta_s
+    # the flown pack on the extended power, one step per power step (the log rate) as in the loop
+    pdt = round(cfg.power_dt_s / cfg.control_dt_s) * cfg.control_dt_s
+    bat = TheveninBattery(spec.battery, temperature_c, cfg.initial_soc)
+    steps, depleted, _ = bat.step_power_series(ext[:, _P], np.full(len(ext), pdt))
+    k = len(steps) - 1
+    ext[e + 1 : k + 1, _V] = steps[e + 1 :, 0]
+    ext[e + 1 : k + 1, _I] = steps[e + 1 :, 1]
+    ext[e + 1 : k + 1, _SOC] = steps[e + 1 :, 4]
+    armed = res.extra.get("touchdown_t_s", math.nan) - res.flight_time_s
+    if depleted and k > e:  # the full flight stops at that step (the pack's cut-off)
+        ext, phases = ext[: k + 1], phases[: k + 1]
+        t_k = float(ext[k, _T])
+        extra["touchdown_t_s"] = math.nan
+        extra["distance_m"] = math.hypot(ext[k, _X] - ext[0, _X], ext[k, _Y] - ext[0, _Y])
+        pw = ext[:, _P]
+        e_ctrl = float(np.sum(0.5 * (pw[1:] + pw[:-1])) * pdt) / J_PER_WH
+        return assemble(
+            spec, res.payload_kg, res.seed, ExitStatus.BATTERY_DEPLETED,
+            f"battery depleted at t={t_k:.1f} s (soc={float(steps[k, 4]):.3f})", ext, phases,
+            e_ctrl, math.nan, res.max_tracking_error_m, t_k - armed, res.wall_s, extra,
+        )  # fmt: skip
+    extra["touchdown_t_s"] = res.extra.get("touchdown_t_s", math.nan) + delta_s
     extra["distance_m"] = res.extra.get("distance_m", math.nan) + v * delta_s
     return assemble(
         spec, res.payload_kg, res.seed, res.status, res.reason, ext, phases,
