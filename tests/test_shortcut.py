@@ -14,8 +14,9 @@ import pytest
 
 from sim.experiments.exp23.points import Point, Scenario
 from sim.experiments.exp23.run import run_point
-from sim.experiments.exp23.shortcut import CruiseWindow, _cruise_s, extend, shortened
+from sim.experiments.exp23.shortcut import CruiseWindow, _cruise_s, extend, shortened, steady
 from sim.flight.mission import StraightMission
+from sim.flight.result import LOG_COLUMNS
 from sim.flight.runner import SimConfig, simulate
 from sim.physics.atmosphere import Environment
 from sim.vehicle.spec import load_platform
@@ -82,9 +83,10 @@ MISSION = {"distance_m": 1000.0, "altitude_m": 20.0, "heading_deg": 0.0, "power_
 def test_turbulent_points_and_exact_fly_in_full() -> None:
     gusty = Point("iris", 0.3, 10.0, Scenario("turbulence", turbulence_sigma_ms=0.75), draw=1)
     calm = Point("iris", 0.3, 10.0, Scenario("b"))
+    longer = {**MISSION, "distance_m": 2500.0}
     for pt in (gusty, calm):
-        exact = run_point(pt, MISSION, 10.0, window=None)
-        with_w = run_point(pt, MISSION, 10.0, window=SMALL)
+        exact = run_point(pt, longer, 10.0, window=None)
+        with_w = run_point(pt, longer, 10.0, window=CruiseWindow())
         if pt is gusty:
             assert with_w == exact or all(
                 with_w[k] == exact[k] or (with_w[k] != with_w[k] and exact[k] != exact[k])
@@ -92,8 +94,20 @@ def test_turbulent_points_and_exact_fly_in_full() -> None:
             )
         else:
             assert with_w["energy_wh"] != exact["energy_wh"]  # the window was used
-            # (a window much shorter than the configured one: the transient is not quite gone)
-            assert with_w["energy_wh"] == pytest.approx(exact["energy_wh"], rel=1e-4)
+            assert with_w["energy_wh"] == pytest.approx(exact["energy_wh"], rel=1e-5)
+
+
+def test_a_window_still_settling_is_not_steady(flown) -> None:
+    """The same flight's window after 5 s of cruise (the acceleration's transient still there)
+    is not steady, after 30 s it is; a window whose vehicle falls behind its set-point is not."""
+    _, _, _, res, _ = flown
+    log = res.log
+    cruise = log[log["phase"] == "cruise"][list(LOG_COLUMNS)].to_numpy(float)
+    early, late = cruise[50:150], cruise[-100:]
+    assert steady(late, SMALL) and not steady(early, SMALL)
+    behind = late.copy()
+    behind[:, LOG_COLUMNS.index("y_ref")] += np.linspace(0.0, 0.05, len(late))  # 5 cm in 10 s
+    assert not steady(behind, SMALL)
 
 
 @pytest.mark.parametrize(

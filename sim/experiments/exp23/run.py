@@ -229,8 +229,9 @@ def _job(
     return _Flown(job, env, mission, cut, window)
 
 
-def _result(f: _Flown, res: Result) -> Result:
-    """The full mission's result (the short flight's, extended by its steady cruise)."""
+def _result(f: _Flown, res: Result) -> Result | None:
+    """The full mission's result (the short flight's, extended by its steady cruise); ``None``
+    when the window is not steady."""
     if f.cut is None or f.window is None:
         return res
     flown, cfg = f.job.platform, f.job.config  # the flown (scaled) pack: the extension checks it
@@ -364,20 +365,27 @@ def _fly(
 ) -> list[tuple[_Flown, Result]]:
     """Each point's job and full-mission result, flown in one lockstep batch. A shortened
     flight that failed after its cut cruise (where it no longer flies the full mission: a pack
-    at its cut-off in the descent, say) is flown again in full, in a second batch."""
+    at its cut-off in the descent, say) or whose window is not steady is flown again in full,
+    in a second batch."""
     made = [_job(p, mission_cfg, capacity_factor, specs[p.key], window) for p in pts]
-    results = simulate_batch([f.job for f in made], infeasible="result")
+    flown = simulate_batch([f.job for f in made], infeasible="result")
+    results: list[Result | None] = [_result(f, r) for f, r in zip(made, flown, strict=True)]
     again = [
-        i for i, (f, r) in enumerate(zip(made, results, strict=True))
-        if f.cut is not None and not r.success and r.status is not ExitStatus.INFEASIBLE
-        and len(r.log) and float(r.log["t_s"].iloc[-1]) >= cruise_end_s(f.job.mission) - 1e-9
+        i for i, (f, r) in enumerate(zip(made, flown, strict=True))
+        if f.cut is not None and (results[i] is None or (
+            not r.success and r.status is not ExitStatus.INFEASIBLE and len(r.log)
+            and float(r.log["t_s"].iloc[-1]) >= cruise_end_s(f.job.mission) - 1e-9))
     ]  # fmt: skip
     if again:
+        logging.getLogger(__name__).info(
+            "%d of %d shortened flights flown again in full (not steady, or failed after the cut)",
+            len(again), sum(f.cut is not None for f in made),
+        )  # fmt: skip
         redo = [_job(pts[i], mission_cfg, capacity_factor, specs[pts[i].key], None) for i in again]
         for i, f, r in zip(again, redo, simulate_batch([f.job for f in redo], "result"),
                            strict=True):  # fmt: skip
             made[i], results[i] = f, r
-    return [(f, _result(f, r)) for f, r in zip(made, results, strict=True)]
+    return [(f, r) for f, r in zip(made, results, strict=True)]  # type: ignore[misc]
 
 
 def run_batch_job(

@@ -19,7 +19,9 @@ rest of a 2500-s cruise buys nothing, so such a point is flown with its cruise c
   speed), and every later sample moves ``delta_s`` later and ``v delta_s`` along the track. The
   Eq. (1) energy is then exactly the short flight's plus the window's mean power times
   ``delta_s``; phase energies, durations, the mean cruise airspeed and the real-pack replay are
-  computed from the extended log as for a full flight;
+  computed from the extended log as for a full flight; a window that is not steady
+  (:func:`steady`: the power or the distance to the set-point still moving) is not extended,
+  the point is flown again in full;
 - the flown pack (the scaled one of Experiments 2-3) is replayed on the extended power, step for
   step as the loop steps it at the log rate: its voltage, current and state of charge fill the
   added and later samples, and where it reaches its cut-off (a cold pack under load can, long
@@ -48,7 +50,7 @@ from sim.physics.battery import TheveninBattery
 from sim.physics.constants import J_PER_WH
 from sim.vehicle.spec import PlatformSpec
 
-__all__ = ["CruiseWindow", "compare", "cruise_end_s", "extend", "shortened"]
+__all__ = ["CruiseWindow", "compare", "cruise_end_s", "extend", "shortened", "steady"]
 
 _CRUISE = PHASE_CODE["cruise"]
 _T, _X, _Y = (LOG_COLUMNS.index(c) for c in ("t_s", "x", "y"))
@@ -66,6 +68,10 @@ class CruiseWindow:
     window_s: float = 30.0
     log_dt_s: float = 0.1
     min_cut_s: float = 10.0
+    #: steady when, between the first and the last third of the window, the mean power moves
+    #: by at most this fraction and the mean distance to the set-point by at most max_lag_m
+    max_power_drift: float = 2e-6
+    max_lag_m: float = 1e-3
 
     @classmethod
     def from_config(cls, cfg: Mapping[str, Any] | None) -> CruiseWindow | None:
@@ -103,6 +109,24 @@ def shortened(
     return short, delta
 
 
+def steady(rows: np.ndarray, window: CruiseWindow) -> bool:
+    """Whether the log ``rows`` of a window are a steady cruise: between the window's first and
+    last third the mean power moves by at most ``max_power_drift`` (relative) and the mean
+    distance to the set-point by at most ``max_lag_m``. A cruise still settling, or a vehicle at
+    its tilt limit falling further behind its set-point (a heavy one into a strong headwind),
+    is not: its rest is not the window's."""
+    n = len(rows) // 3
+    if n < 2:
+        return False
+    p0, p1 = float(np.mean(rows[:n, _P])), float(np.mean(rows[-n:, _P]))
+    lag = np.hypot(rows[:, _X] - rows[:, _XR], rows[:, _Y] - rows[:, _YR])
+    drift = abs(p1 - p0) / max(abs(p0), 1e-12)
+    return (
+        drift <= window.max_power_drift
+        and abs(lag[-n:].mean() - lag[:n].mean()) <= window.max_lag_m
+    )
+
+
 def extend(
     res: Result,
     spec: PlatformSpec,
@@ -111,9 +135,10 @@ def extend(
     window: CruiseWindow,
     temperature_c: float,
     cfg: SimConfig,
-) -> Result:
+) -> Result | None:
     """The result of the full ``mission`` from that of its :func:`shortened` form (module
-    docstring); a failed or cruise-less flight is returned as it is.
+    docstring); a failed or cruise-less flight is returned as it is, and ``None`` when the
+    window is not steady (:func:`steady`): then only the full flight tells.
 
     ``spec`` is the flown platform (its pack), ``temperature_c`` the flight's, ``cfg`` its
     settings (the power chain at the log rate, ``power_dt_s == log_dt_s``). The flown pack is
@@ -134,6 +159,8 @@ def extend(
     win = cruise[t[cruise] >= t[e] - window.window_s - 1e-9]
     if len(win) < 2:
         return res
+    if not steady(arr[win], window):
+        return None
     tw, pw = t[win], arr[win, _P]
     p_mean = float(np.sum(0.5 * (pw[1:] + pw[:-1]) * np.diff(tw)) / (tw[-1] - tw[0]))
     n_add = round(delta_s / window.log_dt_s)
