@@ -236,9 +236,11 @@ exp2:
   capacity_factor: 10.0
   # Steady-cruise window (sim/experiments/exp23/shortcut.py): a point without turbulence flies
   # its cruise cut to settle_s + window_s and the rest of the cruise is extended at the window's
-  # power (the closed loop is in steady state there). Measured against the full flights of
-  # every point of Experiments 2-3 (README): see the README for the error. null = in full.
-  steady_cruise: {settle_s: 60.0, window_s: 30.0}
+  # power (the closed loop is in steady state there: a window that is not is flown in full).
+  # 120 s to settle: the heavy octocopter's velocity integrals need it (after 60 s its windows
+  # are not yet steady to 2e-6). Measured against full flights of every point of Experiments
+  # 2-3: README (Shortcuts). null (or exact: True) = every cruise in full.
+  steady_cruise: {settle_s: 120.0, window_s: 30.0}
   # (a) Closed-loop turbulence Monte Carlo: Dryden (MIL-F-8785C) light turbulence; sigma
   # 0.75 m/s is mid-range of "light" at low altitude (MIL-F-8785C fig. 11: ~0.5-1 m/s).
   # Draws are whole curves on a reduced speed grid (low speeds cost the most wall time).

@@ -64,7 +64,7 @@ class CruiseWindow:
     to decay, then ``window_s`` over which the steady power is measured (s); ``log_dt_s`` the
     log period (the cut is a multiple of it); at least ``min_cut_s`` must be saved."""
 
-    settle_s: float = 60.0
+    settle_s: float = 120.0
     window_s: float = 30.0
     log_dt_s: float = 0.1
     min_cut_s: float = 10.0
