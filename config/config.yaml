@@ -166,6 +166,14 @@ exp1:
       avionics_power_w: [20.0, 5.0]        # component estimate (m100_rodrigues.yaml), mean and sd
     tilt_scale: 0.01               # tilt residual unit (tan of the tilt; ~0.6 deg)
     steady: {accel_ms2: 0.3, vz_ms: 0.5}  # steady cruise samples: |a_h| and |v_z| below these
+  # The validated envelope (rule exp1_envelope, results/exp1/envelope.csv): airspeed, advance
+  # ratio and wind are bounded above by this quantile of the steady cruise legs (flights), not by
+  # the single fastest leg; the vehicle quantities by their range over the flights.
+  envelope: {upper_quantile: 0.95}
+  # The validated envelope (rule exp1_envelope, results/exp1/envelope.csv): airspeed, advance
+  # ratio and wind are bounded above by this quantile of the steady cruise legs (flights), not by
+  # the single fastest leg; the vehicle quantities by their range over the flights.
+  envelope: {upper_quantile: 0.95}
   # DJI's published M100 flight times against the learned efficiencies (stock masses and packs,
   # hover at sea level, 25 C; sim.experiments.exp1.manufacturer): time to cut-off and to this
   # reserve; a second prediction with this avionics load (the calibration's prior mean, without
@@ -205,6 +213,9 @@ exp2:
     - {platform: iris, payloads_kg: [0.1, 0.3, 0.5]}
     - {platform: typhoon_h480, payloads_kg: [0.5, 1.0, 2.0]}
     - {platform: octocopter, payloads_kg: [0.5, 1.0, 2.0, 5.0]}
+    # The instrumented M100 of Experiment 1 with its own calibration (realistic set only: it is
+    # not one of the paper's platforms): the model's optimum on the vehicle that flew.
+    - {platform: m100_rodrigues, payloads_kg: [0.0, 0.25, 0.5], parameter_sets: [realistic]}
   speeds: {min_ms: 2.0, max_ms: 16.0, step_ms: 1.0}
   # Parameter sets flown by Experiments 2 and 3 (sim.experiments.exp23.points.PARAMETER_SETS):
   # paper = the platform files (Choi 2026's parameters); realistic = Experiment 1's M100
@@ -229,7 +240,11 @@ exp2:
         source: "3DR Iris+ bare airframe, NASA Ames 7x10 ft tunnel (Russell, Jung, Willink & Glasner 2016, Fig. 30, third-party digitisation)"
   # Closed-loop speeds above the grid (rule exp2_beyond), up to this fraction of each platform's
   # maximum level airspeed and at most max_ms, so that every optimum we report is interior.
-  speeds_beyond: {step_ms: 2.0, fraction_of_max: 0.9, max_ms: 40.0}
+  # Then, while a curve's lowest energy is still its fastest flown point, one more speed every
+  # extend_step_ms up to extend_fraction_of_max (an optimum still there is "at the flown limit").
+  # Experiment 3 flies the same above its grid in every scenario's wind (rule exp3_beyond).
+  speeds_beyond:
+    {step_ms: 2.0, fraction_of_max: 0.9, max_ms: 40.0, extend_step_ms: 1.0, extend_fraction_of_max: 0.97}
   # Every point is flown once with the pack's capacity x this (the paper ignores capacity);
   # feasibility with the real pack is decided by replaying it on the flown power
   # (sim/experiments/exp23/run.py).
@@ -269,6 +284,12 @@ exp2:
         eta_motor: 0.05               # BLDC efficiency range quoted by the paper's refs [14,15]
         eta_prop_8ms: 0.05
         eta_prop_16ms: 0.05
+  # (c) Realistic set: the calibration's own uncertainty (sim/experiments/exp23/calibration_band.py):
+  # draws of the all-flights fit's Jacobian covariance + the grouped jackknife of the fold fits
+  # (results/exp1/fit_covariance.csv, fit_parameters.csv), truncated to the fit's bounds, each
+  # transferred to every platform and flown through the quasi-steady mission energy on a dense
+  # speed range up to its own maximum level airspeed. The spreads are the fit's, not assumed.
+  calibration_band: {draws: 200, seed: 20260520, speed_step_ms: 0.25}
   # Table 4 extension: for Typhoon/Octocopter the optimum sits at the 16 m/s grid edge, so the
   # unconstrained optimum is added from the quasi-steady model of the same physics, searched up
   # to the platform's tilt/thrust limit (sim/experiments/exp23/extended.py). max_speed_ms only bounds

@@ -24,6 +24,10 @@ quantities.
 table (``results/exp1/envelope.csv``, :meth:`Envelope.to_frame`) and a block of a calibrated
 platform file (:meth:`Envelope.to_mapping`), so that the pipeline, the planner and users'
 own calibrations classify their numbers the same way.
+
+The envelope itself and :func:`classify` import nothing heavy (the planner reads and applies
+an envelope before numpy's physics loads); pandas and the physics load in the functions that
+compute operating points or tables.
 """
 
 from __future__ import annotations
@@ -31,14 +35,13 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-import pandas as pd
-
-from sim.physics.aero import parasite_drag, tip_speed_from_thrust
 from sim.physics.constants import STANDARD_GRAVITY_MS2
-from sim.physics.quasi_steady import quasi_steady
+
+if TYPE_CHECKING:  # pandas, numpy and the numba physics load where they are used
+    import numpy as np
+    import pandas as pd
 
 __all__ = [
     "EVIDENCE_CLASSES",
@@ -49,6 +52,7 @@ __all__ = [
     "Quantity",
     "classify",
     "envelope_from_states",
+    "operating_arrays",
     "operating_point",
     "operating_points",
 ]
@@ -65,6 +69,7 @@ class Quantity:
     label: str
     description: str
     lower_bounded: bool
+    short: str = ""
 
 
 QUANTITIES: dict[str, Quantity] = {
@@ -73,26 +78,27 @@ QUANTITIES: dict[str, Quantity] = {
         Quantity(
             "airspeed_ms", "m/s", "airspeed",
             "horizontal air-relative speed of the steady cruise legs (leg means), from hover",
-            False,
+            False, "airspeed",
         ),
         Quantity(
             "advance_ratio", "-", "advance ratio mu",
             "V_inplane / (Omega R) of the rotors at those legs (model rotor state), from hover",
-            False,
+            False, "mu",
         ),
         Quantity(
             "disc_loading_n_m2", "N/m^2", "disc loading",
-            "weight / total rotor disc area of the flights", True,
+            "weight / total rotor disc area of the flights", True, "disc loading",
         ),
         Quantity(
             "hover_thrust_share", "-", "hover thrust share",
-            "weight / maximum total thrust of the flights", True,
+            "weight / maximum total thrust of the flights", True, "thrust share",
         ),
         Quantity(
             "payload_fraction", "-", "payload fraction",
-            "payload / take-off mass of the flights", True,
+            "payload / take-off mass of the flights", True, "payload fraction",
         ),
-        Quantity("wind_ms", "m/s", "wind", "mean wind speed of the flights, from calm", False),
+        Quantity("wind_ms", "m/s", "wind", "mean wind speed of the flights, from calm", False,
+                 "wind"),
     )
 }  # fmt: skip
 
@@ -115,11 +121,13 @@ class Excursion:
         return self.value / self.bound if self.bound != 0 else math.inf
 
     def text(self) -> str:
-        """E.g. ``airspeed 16 m/s > 11.2 (x1.43)``."""
+        """E.g. ``airspeed 16 m/s > 11.2 (x1.43)``; above a bound of 0 (e.g. no flight carried a
+        payload): ``payload fraction 0.182 > 0 (none in the data)``."""
         q = QUANTITIES[self.quantity]
         unit = "" if q.unit == "-" else f" {q.unit}"
         op = ">" if self.side == "above" else "<"
-        return f"{q.label} {_g(self.value)}{unit} {op} {_g(self.bound)} (x{self.ratio:.2f})"
+        by = f"x{self.ratio:.2f}" if math.isfinite(self.ratio) else "none in the data"
+        return f"{q.label} {_g(self.value)}{unit} {op} {_g(self.bound)} ({by})"
 
 
 @dataclass(frozen=True)
@@ -145,6 +153,14 @@ class Evidence:
         parts = [f"transferred from {self.transfer_from}"] if self.transfer_from else []
         return "; ".join(parts + [e.text() for e in self.excursions])
 
+    def short(self) -> str:
+        """A compact form for table cells: ``transfer; airspeed x1.41; mu x1.43``."""
+        parts = ["transfer"] if self.transfer_from else []
+        for e in self.excursions:
+            by = f"x{e.ratio:.2f}" if math.isfinite(e.ratio) else "none in the data"
+            parts.append(f"{QUANTITIES[e.quantity].short} {by}")
+        return "; ".join(parts)
+
     def as_columns(self) -> dict[str, str]:
         """``{evidence, evidence_detail}`` for a result table row."""
         return {"evidence": self.kind, "evidence_detail": self.detail()}
@@ -163,6 +179,8 @@ class Envelope:
     vehicles: tuple[str, ...] = ()
     source: str = ""
     counts: Mapping[str, int] = field(default_factory=dict, compare=False)
+    observed: Mapping[str, tuple[float, float]] = field(default_factory=dict, compare=False)
+    upper_quantile: float = field(default=1.0, compare=False)
 
     def __post_init__(self) -> None:
         others = tuple(dict.fromkeys(v for v in self.vehicles if v and v != self.vehicle))
@@ -182,16 +200,22 @@ class Envelope:
 
     # ----- serialisation ----------------------------------------------------------------------
     def to_frame(self) -> pd.DataFrame:
-        """One row per quantity: ``quantity, unit, min, max, lower_bounded, n, description,
-        vehicle, vehicles, source``."""
+        """One row per quantity: ``quantity, unit, min, max`` (the range used), ``lower_bounded,
+        n, observed_min, observed_max, upper_bound`` (``max`` or the quantile that set ``max``),
+        ``description, vehicle, vehicles, source``."""
+        import pandas as pd
+
         rows = []
         for k, q in QUANTITIES.items():
             if k not in self.ranges:
                 continue
             lo, hi = self.ranges[k]
+            obs = self.observed.get(k, (math.nan, math.nan))
             rows.append({
                 "quantity": k, "unit": q.unit, "min": lo, "max": hi,
                 "lower_bounded": q.lower_bounded, "n": int(self.counts.get(k, 0)),
+                "observed_min": obs[0], "observed_max": obs[1],
+                "upper_bound": "max" if q.lower_bounded else f"q{100 * self.upper_quantile:g}",
                 "description": q.description, "vehicle": self.vehicle,
                 "vehicles": ";".join(self.family), "source": self.source,
             })  # fmt: skip
@@ -275,6 +299,11 @@ def classify(
 
 def _rotor_state(spec, force, v_air, rho) -> tuple[np.ndarray, np.ndarray]:
     """(thrust per rotor, advance ratio) of the quasi-steady balance (arrays)."""
+    import numpy as np
+
+    from sim.physics.aero import tip_speed_from_thrust
+    from sim.physics.quasi_steady import quasi_steady
+
     q = quasi_steady(spec, force, v_air, rho)
     t_rot = q.thrust_n / spec.n_rotors
     tip = tip_speed_from_thrust(t_rot, rho, spec.disc_area_per_rotor_m2,
@@ -284,19 +313,24 @@ def _rotor_state(spec, force, v_air, rho) -> tuple[np.ndarray, np.ndarray]:
     return t_rot, mu
 
 
-def operating_points(
+def operating_arrays(
     spec,
     payload_kg: Sequence[float] | np.ndarray,
     airspeed_ms: Sequence[float] | np.ndarray,
     wind_ms: Sequence[float] | np.ndarray | float = 0.0,
     rho: Sequence[float] | np.ndarray | float = 1.225,
     package_drag_area_m2: float = 0.0,
-) -> pd.DataFrame:
-    """Envelope quantities of level flight of ``spec`` (arrays broadcast together).
+) -> dict[str, np.ndarray]:
+    """Envelope quantities of level flight of ``spec`` (arrays broadcast together), as
+    arrays by quantity name (:func:`operating_points` as a table).
 
     The advance ratio is that of the quasi-steady level trim at the airspeed (the same balance
     as :func:`sim.physics.quasi_steady.trim_power`, elementwise).
     """
+    import numpy as np
+
+    from sim.physics.aero import parasite_drag
+
     pay, v, w, r = np.broadcast_arrays(
         np.asarray(payload_kg, float), np.asarray(airspeed_ms, float),
         np.asarray(wind_ms, float), np.asarray(rho, float),
@@ -309,14 +343,30 @@ def operating_points(
     force = np.stack([drag, 0.0 * v, weight], axis=-1)
     vair = np.stack([v, 0.0 * v, 0.0 * v], axis=-1)
     _, mu = _rotor_state(spec, force, vair, r)
-    return pd.DataFrame({
+    return {
         "airspeed_ms": v,
         "advance_ratio": mu,
         "disc_loading_n_m2": weight / spec.disc_area_m2,
         "hover_thrust_share": weight / spec.max_total_thrust_n,
         "payload_fraction": pay / mass,
         "wind_ms": w,
-    })  # fmt: skip
+    }
+
+
+def operating_points(
+    spec,
+    payload_kg: Sequence[float] | np.ndarray,
+    airspeed_ms: Sequence[float] | np.ndarray,
+    wind_ms: Sequence[float] | np.ndarray | float = 0.0,
+    rho: Sequence[float] | np.ndarray | float = 1.225,
+    package_drag_area_m2: float = 0.0,
+) -> pd.DataFrame:
+    """:func:`operating_arrays` as a table, one row per condition."""
+    import pandas as pd
+
+    return pd.DataFrame(
+        operating_arrays(spec, payload_kg, airspeed_ms, wind_ms, rho, package_drag_area_m2)
+    )
 
 
 def operating_point(
@@ -328,8 +378,8 @@ def operating_point(
     package_drag_area_m2: float = 0.0,
 ) -> dict[str, float]:
     """:func:`operating_points` of one condition, as a dict."""
-    row = operating_points(spec, [payload_kg], [airspeed_ms], wind_ms, rho, package_drag_area_m2)
-    return {k: float(v) for k, v in row.iloc[0].items()}
+    arr = operating_arrays(spec, [payload_kg], [airspeed_ms], wind_ms, rho, package_drag_area_m2)
+    return {k: float(v[0]) for k, v in arr.items()}
 
 
 def envelope_from_states(
@@ -339,6 +389,7 @@ def envelope_from_states(
     source: str,
     vehicles: Iterable[str] = (),
     package_drag_area_m2: float = 0.0,
+    upper_quantile: float = 0.95,
 ) -> Envelope:
     """The envelope of calibration states (:func:`sim.experiments.exp1.states.measured_states`,
     concatenated with a ``flight`` column and, optionally, ``steady`` and ``leg``).
@@ -346,11 +397,18 @@ def envelope_from_states(
     ``spec`` is the calibrated vehicle (its rotor state gives the advance ratio at the measured
     states); ``flight_wind_ms`` the mean wind speed per flight. Airspeed and advance ratio are
     ranged over the means of the steady cruise legs (all states where no leg is marked steady,
-    e.g. hover-only logs).
+    e.g. hover-only logs), up to their ``upper_quantile`` (as the wind over the flights): the
+    fastest single leg, often one leg into the wind, is recorded (``observed``) but does not
+    set the bound. The vehicle quantities are ranged over the flights, min to max.
 
     Raises:
         ValueError: no states, or a missing column (named).
     """
+    import numpy as np
+    import pandas as pd
+
+    from sim.physics.aero import parasite_drag
+
     need = {"flight", "payload_kg", "rho", "vax", "vay", "vaz", "ax", "ay", "az"}
     missing = sorted(need - set(states.columns))
     if missing:
@@ -388,14 +446,20 @@ def envelope_from_states(
         "payload_fraction": fl_pay / fl_mass,
         "wind_ms": winds,
     }
-    ranges, counts = {}, {}
+    ranges, counts, observed = {}, {}, {}
     for k, arr in values.items():
         arr = arr[np.isfinite(arr)]
         if len(arr) == 0:
             continue
-        lo = float(arr.min()) if QUANTITIES[k].lower_bounded else 0.0
-        ranges[k] = (lo, float(arr.max()))
+        if QUANTITIES[k].lower_bounded:
+            ranges[k] = (float(arr.min()), float(arr.max()))
+        else:
+            # bounded above by a high quantile of the legs (flights), not by the single fastest:
+            # one leg into the wind is not the evidence a range of conditions is
+            ranges[k] = (0.0, float(np.quantile(arr, upper_quantile)))
         counts[k] = len(arr)
+        observed[k] = (float(arr.min()), float(arr.max()))
     return Envelope(
-        vehicle=spec.name, ranges=ranges, vehicles=tuple(vehicles), source=source, counts=counts
-    )
+        vehicle=spec.name, ranges=ranges, vehicles=tuple(vehicles), source=source, counts=counts,
+        observed=observed, upper_quantile=upper_quantile,
+    )  # fmt: skip

@@ -77,6 +77,34 @@ rule exp2_parameter_mc:
         "../scripts/exp2_parameter_mc.py"
 
 
+rule exp2_calibration_band:
+    input:
+        covariance=rules.exp1_sensitivity.output.covariance,
+        variants=rules.exp1_sensitivity.output.variants,
+        fit_parameters=rules.exp1_aggregate.output.fit_parameters,
+        batches=EXP2_BATCH_FILES,
+        beyond=EXP2_BEYOND_FILES,
+        platforms=REALISTIC_FILES if "realistic" in EXP2_SETS else [],
+    output:
+        draws=f"{EXP2_RES}/calibration_draws.csv",
+        optima=f"{EXP2_RES}/calibration_optima.csv",
+        flown=f"{EXP2_RES}/calibration_flown.csv",
+        parameters=f"{EXP2}/calibration_parameters.csv",
+        band=f"{EXP2}/calibration_band.csv",
+    params:
+        cfg={k: config["exp2"][k] for k in ("cases", "speeds", "mission", "environment", "extended", "calibration_band", "transfer", "parameter_sets")},
+        reference=config["exp1"]["platform"],
+        realistic=REALISTIC,
+    log:
+        f"{LOGS}/exp2/exp2_calibration_band.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp2_calibration_band.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp2_calibration_band.py"
+
+
 rule exp2_extended:
     input:
         batches=EXP2_BATCH_FILES,
@@ -107,13 +135,18 @@ rule exp2_aggregate:
         beyond=EXP2_BEYOND_FILES,
         platforms=REALISTIC_FILES if "realistic" in EXP2_SETS else [],
         paper_values=PAPER_VALUES,
+        envelope=rules.exp1_envelope.output.envelope,
+        cal_draws=rules.exp2_calibration_band.output.draws,
+        cal_optima=rules.exp2_calibration_band.output.optima,
+        cal_flown=rules.exp2_calibration_band.output.flown,
     output:
         points=f"{EXP2}/sim_points.csv",
         speed_curves=f"{EXP2}/speed_curves.csv",
         table4=f"{EXP2}/table4.csv",
         quasi_steady_check=f"{EXP2}/quasi_steady_check.csv",
+        vehicles=f"{EXP2}/vehicles.csv",
     params:
-        cfg={k: v for k, v in config["exp2"].items() if k not in ("parameter_mc", "extended", "figures")},
+        cfg={k: v for k, v in config["exp2"].items() if k not in ("parameter_mc", "calibration_band", "extended", "figures")},
         realistic=REALISTIC,
     log:
         f"{LOGS}/exp2/exp2_aggregate.log",
@@ -129,6 +162,7 @@ rule exp2_figures:
     input:
         speed_curves=rules.exp2_aggregate.output.speed_curves,
         table4=rules.exp2_aggregate.output.table4,
+        envelope=rules.exp1_envelope.output.envelope,
     output:
         png=f"{EXP2}/figures/figure2.png",
         svg=f"{EXP2}/figures/figure2.svg",
@@ -144,7 +178,29 @@ rule exp2_figures:
         "../scripts/exp2_figures.py"
 
 
+rule exp2_quoted:
+    input:
+        table4=rules.exp2_aggregate.output.table4,
+        vehicles=rules.exp2_aggregate.output.vehicles,
+        quotes="report/paper_quotes.yaml",
+        # the external held-out check (rule exp2_external, workflow/rules/external.smk)
+        external=f"{EXP2}/external_summary.csv",
+    output:
+        quoted=f"{EXP2}/quoted.csv",
+    params:
+        cfg={k: config["exp2"][k] for k in ("mission", "speeds", "transfer", "speeds_beyond")},
+    log:
+        f"{LOGS}/exp2/exp2_quoted.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp2_quoted.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp2_quoted.py"
+
+
 rule exp2:
     input:
         rules.exp2_aggregate.output,
         rules.exp2_figures.output,
+        rules.exp2_quoted.output,

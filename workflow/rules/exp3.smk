@@ -40,11 +40,65 @@ rule exp3_batch:
         "../scripts/exp3_batch.py"
 
 
+rule exp3_beyond:
+    input:
+        platforms=lambda w: REALISTIC_FILES if w.parameter_set == "realistic" else [],
+    output:
+        csv=f"{EXP3_RES}/beyond_{{parameter_set}}.csv",
+    wildcard_constraints:
+        parameter_set="paper|realistic",
+    params:
+        cfg={**batch_config(EXP3_CFG), "speeds_beyond": EXP3_CFG["speeds_beyond"]},
+        exp2_cfg=batch_config(config["exp2"]),
+        realistic=REALISTIC,
+        exact=config.get("exact", False),
+    log:
+        f"{LOGS}/exp3/exp3_beyond_{{parameter_set}}.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp3_beyond/{{parameter_set}}.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp3_beyond.py"
+
+
+rule exp3_calibration_band:
+    input:
+        draws=rules.exp2_calibration_band.output.draws,
+        variants=rules.exp1_sensitivity.output.variants,
+        batches=expand(f"{EXP3_RES}/batches/{{batch}}.csv", batch=EXP3_BATCHES),
+        exp2_batches=expand(f"{EXP2_RES}/batches/{{batch}}.csv", batch=EXP3_FROM_EXP2),
+        beyond=expand(f"{EXP3_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+        exp2_beyond=expand(f"{EXP2_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+    output:
+        penalties=f"{EXP3_RES}/calibration_penalties.csv",
+    params:
+        cfg={k: v for k, v in EXP3_CFG.items() if k != "figures"},
+        exp2_cfg=batch_config(config["exp2"]),
+        transfer=config["exp2"]["transfer"],
+        reference=config["exp1"]["platform"],
+        variant=REALISTIC["variant"],
+    log:
+        f"{LOGS}/exp3/exp3_calibration_band.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp3_calibration_band.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp3_calibration_band.py"
+
+
 rule exp3_aggregate:
     input:
         batches=expand(f"{EXP3_RES}/batches/{{batch}}.csv", batch=EXP3_BATCHES),
         exp2_batches=expand(f"{EXP2_RES}/batches/{{batch}}.csv", batch=EXP3_FROM_EXP2),
+        beyond=expand(f"{EXP3_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
+        exp2_beyond=expand(f"{EXP2_RES}/beyond_{{parameter_set}}.csv", parameter_set=EXP3_CFG["parameter_sets"]),
         paper_values=PAPER_VALUES,
+        envelope=rules.exp1_envelope.output.envelope,
+        platforms=REALISTIC_FILES,
+        cal_draws=rules.exp2_calibration_band.output.draws,
+        cal_penalties=rules.exp3_calibration_band.output.penalties,
     output:
         points=f"{EXP3}/sim_points.csv",
         scenario_curves=f"{EXP3}/scenario_curves.csv",
@@ -54,6 +108,7 @@ rule exp3_aggregate:
     params:
         cfg={k: v for k, v in EXP3_CFG.items() if k != "figures"},
         exp2_cfg=batch_config(config["exp2"]),
+        realistic=REALISTIC,
     log:
         f"{LOGS}/exp3/exp3_aggregate.log",
     benchmark:
@@ -86,7 +141,25 @@ rule exp3_figures:
         "../scripts/exp3_figures.py"
 
 
+rule exp3_quoted:
+    input:
+        table3=rules.exp3_aggregate.output.table3,
+        densities=rules.exp3_aggregate.output.densities,
+        quotes="report/paper_quotes.yaml",
+    output:
+        quoted=f"{EXP3}/quoted.csv",
+    log:
+        f"{LOGS}/exp3/exp3_quoted.log",
+    benchmark:
+        f"{LOGS}/benchmarks/exp3_quoted.tsv"
+    conda:
+        ENV
+    script:
+        "../scripts/exp3_quoted.py"
+
+
 rule exp3:
     input:
         rules.exp3_aggregate.output,
         rules.exp3_figures.output,
+        rules.exp3_quoted.output,

@@ -307,6 +307,17 @@ properties:
     - stats
     - figures
     properties:
+      envelope:
+        type: object
+        additionalProperties: false
+        required: [upper_quantile]
+        properties:
+          upper_quantile:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: Quantile of the steady cruise legs (flights) that bounds airspeed, advance ratio and wind from above.
+        description: The validated envelope of the calibration (rule exp1_envelope).
       manufacturer:
         type: object
         additionalProperties: false
@@ -606,6 +617,7 @@ properties:
     - speeds_beyond
     - turbulence
     - parameter_mc
+    - calibration_band
     - extended
     - figures
     properties:
@@ -652,7 +664,7 @@ properties:
       speeds_beyond:
         type: object
         additionalProperties: false
-        required: [step_ms, fraction_of_max, max_ms]
+        required: [step_ms, fraction_of_max, max_ms, extend_step_ms, extend_fraction_of_max]
         properties:
           step_ms:
             type: number
@@ -662,12 +674,21 @@ properties:
             type: number
             exclusiveMinimum: 0
             maximum: 1
-            description: Highest speed flown as a fraction of the maximum level airspeed.
+            description: Highest airspeed flown as a fraction of the maximum level airspeed.
+          extend_step_ms:
+            type: number
+            exclusiveMinimum: 0
+            description: Step of the further speeds flown while a curve's lowest energy is still its fastest point (m/s).
+          extend_fraction_of_max:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            description: Highest airspeed of those further speeds, as a fraction of the maximum level airspeed; an optimum still at the fastest flown speed there is reported "at the flown limit".
           max_ms:
             type: number
             exclusiveMinimum: 0
             description: Highest speed flown in any case (m/s).
-        description: Closed-loop speeds above the grid so that the optima are interior (rule exp2_beyond).
+        description: Closed-loop speeds above the grid so that the optima are bracketed by flown speeds (rules exp2_beyond and exp3_beyond).
       batch_size:
         type: integer
         minimum: 1
@@ -775,6 +796,27 @@ properties:
                 description: Per PaperParams field, for the paper's equations.
             description: Relative 1-sigma of the perturbed parameters.
         description: Platform-parameter Monte Carlo through the quasi-steady energy (rule exp2_parameter_mc).
+      calibration_band:
+        type: object
+        additionalProperties: false
+        required:
+        - draws
+        - seed
+        - speed_step_ms
+        properties:
+          draws:
+            type: integer
+            minimum: 1
+            description: Draws of the calibration (one draw = one calibration, shared by every platform and case).
+          seed:
+            type: integer
+            minimum: 0
+            description: Seed of the draws (mixed with the physics variant's name).
+          speed_step_ms:
+            type: number
+            exclusiveMinimum: 0
+            description: Step of the dense speed range on which each draw's optimum is found (m/s), from the grid's lowest speed to the draw's maximum level airspeed (at most extended.max_speed_ms).
+        description: The realistic set's band from the calibration's own uncertainty (fitted covariance + fold spread) propagated through the transfer and the quasi-steady mission energy (rules exp2_calibration_band, exp3_calibration_band; sim/experiments/exp23/calibration_band.py).
       extended:
         type: object
         additionalProperties: false
@@ -1125,7 +1167,13 @@ $defs:
             type: number
             minimum: 0
           description: Payloads (kg).
-    description: List of {platform, payloads_kg}.
+        parameter_sets:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: {enum: [paper, realistic]}
+          description: The parameter sets this case flies (a subset of the section's; default all of them). The instrumented M100 flies the realistic set only (its calibration); the paper set is Choi's parameters of the paper's platforms.
+    description: List of {platform, payloads_kg[, parameter_sets]}.
   exp_speeds:
     oneOf:
     - type: object

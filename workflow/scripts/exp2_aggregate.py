@@ -9,9 +9,12 @@ import sys
 import pandas as pd
 import yaml
 
+from sim.analysis.envelope import Envelope
 from sim.experiments.exp23.aggregate import concat_batches
+from sim.experiments.exp23.evidence import exp2_evidence, spec_resolver
 from sim.experiments.exp23.exp2 import exp2_tables
-from sim.io import log_to_file
+from sim.experiments.exp23.vehicles import vehicle_table
+from sim.io import log_to_file, write_csv_atomic
 from sim.tables import read_table, write_table
 from sim.vehicle.spec import add_platform_dir
 
@@ -27,9 +30,21 @@ def main(smk) -> None:
     add_platform_dir(smk.params.realistic["dir"])
     beyond = pd.concat([pd.read_csv(p) for p in smk.input.beyond], ignore_index=True)
     form = pd.read_csv(smk.input.model_form)
+    cal_draws = read_table(smk.input.cal_draws, "exp2_calibration_draws")
+    cal = {
+        "optima": read_table(smk.input.cal_optima, "exp2_calibration_optima"),
+        "flown": read_table(smk.input.cal_flown, "exp2_calibration_flown"),
+    }
+    source = str(cal_draws["cal_band_source"].iloc[0])
     out = exp2_tables(
-        sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond, form
-    )
+        sim, smk.params.cfg, paper, draws, ext, smk.params.realistic["variant"], beyond, form,
+        cal, source,
+    )  # fmt: skip
+    variant = smk.params.realistic["variant"]
+    envelope = Envelope.from_frame(pd.read_csv(smk.input.envelope))
+    spec_of = spec_resolver(variant)
+    out = exp2_evidence(out, envelope, spec_of)
+    write_csv_atomic(vehicle_table(smk.params.cfg, spec_of), smk.output.vehicles)
     write_table(sim, smk.output.points, "exp23_points")
     for name in ("speed_curves", "table4", "quasi_steady_check"):
         write_table(out[name], getattr(smk.output, name), f"exp2_{name}")

@@ -11,7 +11,7 @@ from pathlib import Path
 from sim.io import atomic_path, log_to_file
 from sim.reporting.provenance import content_hashes
 from sim.reporting.registry import report_inputs
-from sim.reporting.render import render_report
+from sim.reporting.render import quoted_paths, render_report
 
 
 def main(smk) -> None:
@@ -20,19 +20,25 @@ def main(smk) -> None:
     log = logging.getLogger("report")
     config = smk.params.config
     declared = report_inputs(config)
-    given = {k: v for k, v in smk.input.items() if k != "sources"}
+    given = {k: v for k, v in smk.input.items() if k not in ("sources", "quoted")}
     if declared != given:
         diff = sorted(set(declared) ^ set(given))
         raise RuntimeError(f"rule report inputs differ from the section registry: {diff}")
     try:
         out = render_report(
-            config, root=Path.cwd(), html_out=smk.output.html, pdf_out=smk.output.pdf
+            config,
+            root=Path.cwd(),
+            html_out=smk.output.html,
+            pdf_out=smk.output.pdf,
+            supplement_html_out=smk.output.supplement_html,
+            supplement_pdf_out=smk.output.supplement_pdf,
         )
     except Exception:
         log.exception("report rendering failed")
         raise
     # the reproducible part: sha256sum listing of every table and figure shown (and the data)
-    content = content_hashes(declared, Path.cwd(), declared["provenance__manifest"])
+    shown = {**declared, **quoted_paths(config)}
+    content = content_hashes(shown, Path.cwd(), declared["s_provenance__manifest"])
     with atomic_path(smk.output.content) as tmp:
         tmp.write_text(content["listing"], encoding="utf-8")
     log.info("content digest %s (%d files)", content["digest"], len(content["files"]))

@@ -232,6 +232,25 @@ def _aggregate(states: pd.DataFrame, power: np.ndarray, tilt: np.ndarray) -> pd.
     )
 
 
+def _uncertainty(jac: np.ndarray, pinned: list[bool]) -> tuple[np.ndarray, np.ndarray]:
+    """(standard errors, correlation matrix) from the Jacobian of the scaled residuals,
+    ``(J^T J)^-1`` over the free parameters only: a parameter pinned at a bound of its range has
+    no valid standard error (the optimum is not a stationary point in it), so its SE and
+    correlations are NaN and the others are those conditional on it (``|r| <= 1`` always)."""
+    n = jac.shape[1]
+    free = np.flatnonzero(~np.asarray(pinned, dtype=bool))
+    se = np.full(n, np.nan)
+    corr = np.full((n, n), np.nan)
+    if free.size:
+        cov = np.linalg.pinv(jac[:, free].T @ jac[:, free])
+        s = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            c = np.clip(cov / np.outer(s, s), -1.0, 1.0)
+        se[free] = s
+        corr[np.ix_(free, free)] = c
+    return se, corr
+
+
 @dataclass(frozen=True)
 class FitResult:
     """A fitted calibration with its uncertainty and the fitted observations."""
@@ -243,6 +262,11 @@ class FitResult:
     at_bound: tuple[str, ...]
     observations: pd.DataFrame
     info: dict[str, Any]
+    #: J^T J at the optimum (residuals in units of their scatter), fitted parameters only: the
+    #: covariance of the free parameters with some held fixed is the inverse of its sub-block
+    information: pd.DataFrame | None = None
+    #: (lower, upper) bound of every fitted parameter
+    bounds: dict[str, tuple[float, float]] | None = None
 
 
 def _bounds(spec: PlatformSpec, cfg: Mapping[str, Any], physics: str, mass_kg: float):
@@ -346,12 +370,10 @@ def fit_calibration(
             if k.any():
                 dt = (a["model_tilt"] - a["tilt"]).to_numpy()[k] / tilt_scale
                 scatter["tilt"] = float(np.sqrt(np.mean(dt**2)))
-    cov = np.linalg.pinv(sol.jac.T @ sol.jac)
-    se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(se, se)
+    info_matrix = sol.jac.T @ sol.jac
     at_bound = tuple(k for k, v, a, b in zip(names, sol.x, lo, hi, strict=True)
                      if min(v - a, b - v) < 1e-3 * (b - a))  # fmt: skip
+    se, corr = _uncertainty(sol.jac, [k in at_bound for k in names])
     cal = calib(sol.x)
     obs = model(sol.x)
     info = {
@@ -372,4 +394,6 @@ def fit_calibration(
         at_bound=at_bound,
         observations=obs,
         info=info,
+        information=pd.DataFrame(info_matrix, index=names, columns=names),
+        bounds={k: (float(a), float(b)) for k, a, b in zip(names, lo, hi, strict=True)},
     )
