@@ -29,10 +29,13 @@ import os
 import pathlib
 import re
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sim.physics.constants import STANDARD_GRAVITY_MS2
 from sim.yamlio import YamlFileError, read_yaml
+
+if TYPE_CHECKING:
+    import jsonschema
 
 __all__ = [
     "STANDARD_GRAVITY_MS2",
