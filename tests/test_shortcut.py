@@ -158,3 +158,37 @@ def test_window_against_the_full_flight(platform, payload, speed, along, cross) 
         else:
             assert short[k] == pytest.approx(full[k], rel=1e-5), k
     assert short["flight_time_s"] == pytest.approx(full["flight_time_s"], rel=1e-4)
+
+
+def test_fly_beyond_flies_every_round_with_the_window(monkeypatch) -> None:
+    """Rules exp2_beyond and exp3_beyond fly their extension rounds through run_batch with the
+    window they were given (None under ``exact``): every round, not only the first."""
+    import pandas as pd
+
+    from sim.experiments.exp23 import run
+
+    seen: list[tuple[list[float], object]] = []
+
+    def fake(points, mission, factor, realistic=None, window=None):  # energy falls with speed
+        seen.append(([p.speed_ms for p in points], window))
+        rows = [{c: math.nan for c in run.ROW_COLUMNS} for _ in points]
+        for r, p in zip(rows, points, strict=True):
+            r.update(key=p.key, speed_ms=p.speed_ms, energy_wh=100.0 - p.speed_ms)
+        return pd.DataFrame(rows, columns=run.ROW_COLUMNS)
+
+    monkeypatch.setattr(run, "run_batch", fake)
+    cfg = {
+        "cases": [{"platform": "iris", "payloads_kg": [0.3]}],
+        "speeds": {"min_ms": 2.0, "max_ms": 16.0, "step_ms": 1.0},
+        "environment": {"temperature_c": 25.0, "relative_humidity_pct": 50.0},
+        "mission": {"altitude_m": 50.0},
+        "capacity_factor": 10.0,
+        "speeds_beyond": {"step_ms": 2.0, "fraction_of_max": 0.7, "max_ms": 40.0,
+                          "extend_step_ms": 2.0, "extend_fraction_of_max": 0.97},
+    }  # fmt: skip
+    pts = run.beyond_points(cfg, "paper", None)
+    for window in (SMALL, None):
+        seen.clear()
+        df = run.fly_beyond(pts, cfg, None, 16.0, window)
+        assert len(seen) > 1 and all(w is window for _, w in seen)  # extended: several rounds
+        assert len(df) == sum(len(s) for s, _ in seen)
