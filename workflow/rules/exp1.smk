@@ -223,7 +223,7 @@ rule exp1_envelope:
     output:
         envelope=f"{EXP1}/envelope.csv",
     params:
-        exp1={k: config["exp1"][k] for k in ("platform", "replay", "fit")},
+        exp1={k: config["exp1"][k] for k in ("platform", "replay", "fit", "envelope")},
         phases=config["data"]["phases"],
     log:
         f"{LOGS}/exp1/exp1_envelope.log",
