@@ -14,8 +14,8 @@ from sim.flight.control import (
     ControllerGains,
     Mixer,
     PositionController,
-    cascade_one,
 )
+from sim.flight.kernels import cascade_update
 from sim.vehicle.model import build_model
 from sim.vehicle.spec import load_platform
 
@@ -99,7 +99,9 @@ def _closed_loop(name: str, seconds: float, init, ref, payload=0.0, dt=0.005, cd
     for _ in range(round(seconds / cdt)):
         q = d.qpos.tolist()
         qv = d.qvel.tolist()
-        d.ctrl[:] = ctl.update(q, qv, d.xmat[vm.body_id].tolist(), qv[3:], ref, 0.0)
+        state = {"x": q[:3], "v": qv[:3], "R": d.xmat[vm.body_id], "w": qv[3:]}
+        flat = {"x": ref[0:3], "x_dot": ref[3:6], "x_ddot": ref[6:9], "yaw": 0.0}
+        d.ctrl[:] = ctl.update(d.time, state, flat)
         mujoco.mj_step(vm.model, d, nstep=round(cdt / dt))
         xs.append(d.qpos[:3].copy())
     return d, np.array(xs)
@@ -137,12 +139,14 @@ def _grounded_step(ctl: PositionController, pitch_deg: float, ref, integrals, gr
     th = math.radians(pitch_deg)
     c, s = math.cos(th), math.sin(th)
     rmat = np.array([c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c])  # rotation about y
-    integ = np.array(integrals, dtype=float)
+    rec = ctl.record()
+    rec["integral"] = integrals
     out = np.zeros(ctl.mixer.n)
-    cascade_one(
-        ctl.constants, integ, ctl.mixer.rows, ctl.mixer.n, ctl.mixer.tmax, np.zeros(3),
-        np.zeros(3), rmat, np.zeros(3), np.asarray(ref, dtype=float), 0.0, True, out, grounded,
+    cascade_update(
+        rec[()], np.zeros(3), np.zeros(3), rmat, np.zeros(3), np.asarray(ref, dtype=float), 0.0,
+        True, grounded, out,
     )  # fmt: skip
+    integ = rec["integral"].copy()
     return out, integ
 
 

@@ -7,6 +7,7 @@ import sys
 
 from sim.experiments.exp23.points import speed_grid
 from sim.experiments.exp23.run import beyond_points, fly_beyond
+from sim.experiments.exp23.shortcut import CruiseWindow
 from sim.io import log_to_file, write_csv_atomic
 
 
@@ -16,7 +17,8 @@ def main(smk) -> None:
     cfg = smk.params.cfg
     ps = str(smk.wildcards.parameter_set)
     pts = beyond_points(cfg, ps, smk.params.realistic)
-    df = fly_beyond(pts, cfg, smk.params.realistic, max(speed_grid(cfg["speeds"])))
+    window = None if smk.params.exact else CruiseWindow.from_config(cfg.get("steady_cruise"))
+    df = fly_beyond(pts, cfg, smk.params.realistic, max(speed_grid(cfg["speeds"])), window)
     write_csv_atomic(df, smk.output.csv)
     logging.info("%s: %d points beyond the grid (%d planned), up to %s m/s", ps, len(df),
                  len(pts), df["speed_ms"].max() if len(df) else "-")  # fmt: skip

@@ -9,6 +9,7 @@ import sys
 
 from sim.experiments.exp23.points import exp3_beyond_plan, speed_grid
 from sim.experiments.exp23.run import beyond_points, fly_beyond
+from sim.experiments.exp23.shortcut import CruiseWindow
 from sim.io import log_to_file, write_csv_atomic
 
 
@@ -20,7 +21,8 @@ def main(smk) -> None:
     pts = []
     for cases, scenarios in exp3_beyond_plan(cfg, smk.params.exp2_cfg, ps):
         pts += beyond_points(cfg, ps, smk.params.realistic, scenarios, cases)
-    df = fly_beyond(pts, cfg, smk.params.realistic, max(speed_grid(cfg["speeds"])))
+    window = None if smk.params.exact else CruiseWindow.from_config(cfg.get("steady_cruise"))
+    df = fly_beyond(pts, cfg, smk.params.realistic, max(speed_grid(cfg["speeds"])), window)
     write_csv_atomic(df, smk.output.csv)
     logging.info("%s: %d points beyond the grid (%d planned)", ps, len(df), len(pts))
 

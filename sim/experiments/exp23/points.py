@@ -410,6 +410,7 @@ SHARED_WITH_EXP2: tuple[str, ...] = (
     "capacity_factor",
     "parameter_sets",
     "speeds_beyond",
+    "steady_cruise",
 )
 
 
@@ -420,9 +421,10 @@ def batch_config(cfg: Mapping[str, Any]) -> dict[str, Any]:
 
 def exp3_section(config: Mapping[str, Any]) -> dict[str, Any]:
     """Experiment 3's config section completed with the keys it shares with Experiment 2
-    (:data:`SHARED_WITH_EXP2`: the mission and the pack scaling, so the calm baselines are
-    Experiment 2's missions)."""
-    return {**config["exp3"], **{k: config["exp2"][k] for k in SHARED_WITH_EXP2}}
+    (:data:`SHARED_WITH_EXP2`: the mission, the pack scaling, the beyond-grid speeds and the
+    steady-cruise window, so the calm baselines are Experiment 2's missions)."""
+    shared = {k: config["exp2"][k] for k in SHARED_WITH_EXP2 if k in config["exp2"]}
+    return {**config["exp3"], **shared}
 
 
 def exp3_beyond_plan(

@@ -44,6 +44,7 @@ import numpy as np
 import pandas as pd
 
 from sim.experiments.exp23.points import Point, wind_enu
+from sim.experiments.exp23.shortcut import CruiseWindow, cruise_end_s, extend, shortened
 from sim.flight.mission import StraightMission
 from sim.flight.runner import Job, Result, SimConfig, simulate_batch
 from sim.flight.status import ExitStatus
@@ -149,20 +150,13 @@ def real_pack_replay(spec: PlatformSpec, temperature_c: float, log: pd.DataFrame
     """
     t = log["t_s"].to_numpy(dtype=float)
     p = log["power_w"].to_numpy(dtype=float)
-    tl, pl = t.tolist(), p.tolist()  # plain floats in the loop (numpy scalars are slower)
     if len(t) < 2:
         raise ValueError("real_pack_replay needs a log of at least 2 samples")
     bat = TheveninBattery(spec.battery, temperature_c)
-    v_min, charge_as, n_ok = math.inf, 0.0, len(t)
-    depleted, t_dep = False, math.nan
-    for k in range(len(tl) - 1):
-        dt = tl[k + 1] - tl[k]
-        st = bat.step_power(max(pl[k], 0.0), dt)
-        v_min = min(v_min, st.voltage_v)
-        charge_as += st.current_a * dt
-        if st.depleted:
-            depleted, t_dep, n_ok = True, tl[k], k + 1
-            break
+    steps, depleted, charge_as = bat.step_power_series(np.maximum(p[:-1], 0.0), np.diff(t))
+    n_ok = len(steps) if depleted else len(t)
+    t_dep = float(t[len(steps) - 1]) if depleted else math.nan
+    v_min = float(np.min(steps[:, 0]))
     seg = 0.5 * (p[1:n_ok] + p[: n_ok - 1]) * np.diff(t[:n_ok])
     return PackReplay(
         depleted=depleted,
@@ -188,10 +182,28 @@ def spec_for(point: Point, realistic: Mapping[str, Any] | None = None) -> Platfo
     raise ValueError(f"{point.key}: unknown parameter set {point.parameter_set!r}")
 
 
+class _Flown(NamedTuple):
+    """A point's job, its environment, the full mission and the steady-cruise cut (``None``:
+    flown in full) with its window."""
+
+    job: Job
+    env: Environment
+    mission: StraightMission
+    cut: float | None
+    window: CruiseWindow | None
+
+
 def _job(
-    point: Point, mission_cfg: Mapping[str, Any], capacity_factor: float, spec: PlatformSpec
-) -> tuple[Job, Environment]:
-    """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``)."""
+    point: Point,
+    mission_cfg: Mapping[str, Any],
+    capacity_factor: float,
+    spec: PlatformSpec,
+    window: CruiseWindow | None = None,
+) -> _Flown:
+    """The closed-loop job of a point (the platform's pack scaled by ``capacity_factor``),
+    with its cruise cut to the steady-cruise ``window`` unless it is turbulent or its power
+    chain is not at the log rate (:mod:`sim.experiments.exp23.shortcut`; ``None``: flown in
+    full)."""
     if not (math.isfinite(capacity_factor) and capacity_factor >= 1.0):
         raise ValueError(f"capacity_factor must be >= 1, got {capacity_factor!r}")
     env = environment_for(point, float(mission_cfg["heading_deg"]))
@@ -201,15 +213,33 @@ def _job(
         altitude_m=float(mission_cfg["altitude_m"]),
         heading_deg=float(mission_cfg["heading_deg"]),
     )
+    cfg = SimConfig(power_dt_s=mission_cfg.get("power_dt_s"))
+    flown, cut = mission, None
+    at_log_rate = cfg.power_dt_s is not None and abs(cfg.power_dt_s - cfg.log_dt_s) < 1e-12
+    if window is not None and env.turbulence_sigma_ms == 0.0 and at_log_rate:
+        short = shortened(mission, window)
+        if short is not None:
+            flown, cut = short
     job = Job(
         _big_battery(spec, capacity_factor),
-        mission,
+        flown,
         env,
         seed=point.seed,
         payload_kg=point.payload_kg,
-        config=SimConfig(power_dt_s=mission_cfg.get("power_dt_s")),
+        config=cfg,
     )
-    return job, env
+    return _Flown(job, env, mission, cut, window)
+
+
+def _result(f: _Flown, res: Result) -> Result | None:
+    """The full mission's result (the short flight's, extended by its steady cruise); ``None``
+    when the window is not steady."""
+    if f.cut is None or f.window is None:
+        return res
+    flown, cfg = f.job.platform, f.job.config  # the flown (scaled) pack: the extension checks it
+    if not isinstance(flown, PlatformSpec) or cfg is None:  # pragma: no cover - _job makes both
+        raise TypeError("a shortened job carries its platform spec and its SimConfig")
+    return extend(res, flown, f.mission, f.cut, f.window, f.env.temperature_c, cfg)
 
 
 def _row(
@@ -288,16 +318,17 @@ def run_point(
     capacity_factor: float,
     spec: PlatformSpec | None = None,
     realistic: Mapping[str, Any] | None = None,
+    window: CruiseWindow | None = None,
 ) -> dict:
     """Fly one point (see module docstring) and return its CSV row as a dict.
 
     ``spec`` overrides the platform of the point (tests use a smaller pack); otherwise
-    :func:`spec_for` picks it from the point's parameter set.
+    :func:`spec_for` picks it from the point's parameter set. ``window``: the steady-cruise
+    window (:mod:`sim.experiments.exp23.shortcut`), ``None`` flies the whole cruise.
     """
     spec = spec if spec is not None else spec_for(point, realistic)
-    job, env = _job(point, mission_cfg, capacity_factor, spec)
-    res = simulate_batch([job], infeasible="result")[0]
-    return _row(point, env, capacity_factor, spec, res)
+    f, res = _fly([point], mission_cfg, capacity_factor, {point.key: spec}, window)[0]
+    return _row(point, f.env, capacity_factor, spec, res)
 
 
 def run_batch(
@@ -305,8 +336,10 @@ def run_batch(
     mission_cfg: Mapping[str, Any],
     capacity_factor: float,
     realistic: Mapping[str, Any] | None = None,
+    window: CruiseWindow | None = None,
 ) -> pd.DataFrame:
-    """Fly the points of one batch in lockstep in this process; rows in key order.
+    """Fly the points of one batch in lockstep in this process; rows in key order (``window``:
+    as for :func:`run_point`).
 
     Each row is the one :func:`run_point` gives (the lockstep runner's results do not
     depend on the batch).
@@ -316,13 +349,45 @@ def run_batch(
         k: spec_for(p, realistic)
         for k, p in {(p.parameter_set, p.platform): p for p in pts}.items()
     }
-    made = [_job(p, mission_cfg, capacity_factor, specs[p.parameter_set, p.platform]) for p in pts]
-    results = simulate_batch([job for job, _ in made], infeasible="result")
+    by_key = {p.key: specs[p.parameter_set, p.platform] for p in pts}
+    flown = _fly(pts, mission_cfg, capacity_factor, by_key, window)
     rows = [
-        _row(p, env, capacity_factor, specs[p.parameter_set, p.platform], res)
-        for p, (_, env), res in zip(pts, made, results, strict=True)
+        _row(p, f.env, capacity_factor, by_key[p.key], res)
+        for p, (f, res) in zip(pts, flown, strict=True)
     ]
     return pd.DataFrame(rows, columns=ROW_COLUMNS)
+
+
+def _fly(
+    pts: Sequence[Point],
+    mission_cfg: Mapping[str, Any],
+    capacity_factor: float,
+    specs: Mapping[str, PlatformSpec],
+    window: CruiseWindow | None,
+) -> list[tuple[_Flown, Result]]:
+    """Each point's job and full-mission result, flown in one lockstep batch. A shortened
+    flight that failed after its cut cruise (where it no longer flies the full mission: a pack
+    at its cut-off in the descent, say) or whose window is not steady is flown again in full,
+    in a second batch."""
+    made = [_job(p, mission_cfg, capacity_factor, specs[p.key], window) for p in pts]
+    flown = simulate_batch([f.job for f in made], infeasible="result")
+    results: list[Result | None] = [_result(f, r) for f, r in zip(made, flown, strict=True)]
+    again = [
+        i for i, (f, r) in enumerate(zip(made, flown, strict=True))
+        if f.cut is not None and (results[i] is None or (
+            not r.success and r.status is not ExitStatus.INFEASIBLE and len(r.log)
+            and float(r.log["t_s"].iloc[-1]) >= cruise_end_s(f.job.mission) - 1e-9))
+    ]  # fmt: skip
+    if again:
+        logging.getLogger(__name__).info(
+            "%d of %d shortened flights flown again in full (not steady, or failed after the cut)",
+            len(again), sum(f.cut is not None for f in made),
+        )  # fmt: skip
+        redo = [_job(pts[i], mission_cfg, capacity_factor, specs[pts[i].key], None) for i in again]
+        for i, f, r in zip(again, redo, simulate_batch([f.job for f in redo], "result"),
+                           strict=True):  # fmt: skip
+            made[i], results[i] = f, r
+    return [(f, r) for f, r in zip(made, results, strict=True)]  # type: ignore[misc]
 
 
 def run_batch_job(
@@ -332,8 +397,11 @@ def run_batch_job(
     out: str | os.PathLike[str],
     exp2_cfg: Mapping[str, Any] | None = None,
     realistic: Mapping[str, Any] | None = None,
+    exact: bool = False,
 ) -> pd.DataFrame:
-    """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``.
+    """Run batch ``batch`` of ``experiment`` (its config section ``cfg``) and write ``out``;
+    the steady-cruise window is ``cfg["steady_cruise"]`` unless ``exact`` (every mission flown
+    in full).
 
     ``exp2_cfg`` (Experiment 3 only): points shared with Experiment 2 are not in its batches
     (:func:`sim.experiments.exp23.points.points_for`).
@@ -344,7 +412,8 @@ def run_batch_job(
     if batch not in batches:
         raise ValueError(f"{experiment}: unknown batch {batch!r} (have {list(batches)[:3]}...)")
     t0 = time.perf_counter()
-    df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic)
+    window = None if exact else CruiseWindow.from_config(cfg.get("steady_cruise"))
+    df = run_batch(batches[batch], cfg["mission"], float(cfg["capacity_factor"]), realistic, window)
     write_table(df, out, "exp23_points")
     logging.getLogger(__name__).info(
         "%s batch %s: %d points, %d feasible, %.1f s", experiment, batch, len(df),
@@ -415,19 +484,21 @@ def fly_beyond(
     cfg: Mapping[str, Any],
     realistic: Mapping[str, Any] | None,
     grid_top_ms: float,
+    window: CruiseWindow | None = None,
 ) -> pd.DataFrame:
     """Fly ``points`` (:func:`beyond_points`), then extend every curve (platform, payload,
     scenario, set) whose lowest finite energy is still at its fastest flown speed (the optimum
     not yet bracketed) by ``speeds_beyond.extend_step_ms`` while the airspeed stays within
     ``extend_fraction_of_max`` of the maximum level airspeed, until it is bracketed, a run
-    fails, or the limit is reached. Rows in key order."""
+    fails, or the limit is reached. Rows in key order. Every round is one lockstep batch
+    (:func:`run_batch`) with the steady-cruise ``window`` (``None``: every mission in full)."""
     b = cfg["speeds_beyond"]
     ext_step = float(b.get("extend_step_ms", b["step_ms"]))
     ext_frac = float(b.get("extend_fraction_of_max", b["fraction_of_max"]))
     cap = float(b["max_ms"])
     height = float(cfg["mission"]["altitude_m"])
     mission, factor = cfg["mission"], float(cfg["capacity_factor"])
-    frames = [run_batch(points, mission, factor, realistic)] if points else []
+    frames = [run_batch(points, mission, factor, realistic, window)] if points else []
     by_curve: dict[tuple, list[Point]] = {}
     for p in points:
         by_curve.setdefault((p.platform, p.payload_kg, p.scenario, p.parameter_set), []).append(p)
@@ -458,7 +529,7 @@ def fly_beyond(
             pts.append(p)
         if not new:
             break
-        frames.append(run_batch(new, mission, factor, realistic))
+        frames.append(run_batch(new, mission, factor, realistic, window))
     if not frames:
         return pd.DataFrame(columns=ROW_COLUMNS)
     return pd.concat(frames, ignore_index=True).sort_values("key").reset_index(drop=True)
