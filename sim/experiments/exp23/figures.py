@@ -283,8 +283,9 @@ def figure3(
     with plt.rc_context(STYLE):
         fig, axes = plt.subplots(
             len(sets), len(platforms), figsize=(2.45 * len(platforms) + 0.4, 2.6 * len(sets)),
-            squeeze=False, sharex="col",
+            squeeze=False,
         )  # fmt: skip
+        # each panel its own speed axis with its tick labels: the two sets fly different ranges
         for row, ps in enumerate(sets):
             s_ps = _of_set(sim, ps)
             for ax, platform in zip(axes[row], platforms, strict=True):
@@ -305,10 +306,15 @@ def figure3(
                     ax.axvline(float(o["v_opt_ms"].iloc[0]), color="#777777", lw=0.7, ls=":")
                 name = PLATFORM_LABELS.get(platform, platform)
                 title = f"{name} {m:g} kg, {SET_LABELS.get(ps, ps)}"
-                ax.set_title(title, color=platform_colour(platform))
+                ax.set_title(title, color=platform_colour(platform), fontsize=8.5)
                 ax.set_xlabel("Cruise (ground) speed (m/s)")
             axes[row][0].set_ylabel("Energy change vs calm (%)")
         h, lab = axes[0][0].get_legend_handles_labels()
+        h += [
+            plt.Line2D([], [], color="#555555", marker="o", ls="", mfc="white", ms=3.5),
+            plt.Line2D([], [], color="#777777", lw=0.7, ls=":"),
+        ]
+        lab += ["real pack runs out", "calm-air optimum (ground speed)"]
         rows = -(-len(lab) // 3)
         fig.legend(h, lab, loc="lower center", ncol=min(3, len(lab)), frameon=False,
                    bbox_to_anchor=(0.5, 0.0), handlelength=3.2)  # fmt: skip
