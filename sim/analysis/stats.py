@@ -527,7 +527,10 @@ def spline_optimum(
 
 
 def spline_value(speeds: ArrayLike, energies: ArrayLike, at: float) -> float:
-    """The cubic spline of the valid run of ``(speeds, energies)`` that contains ``at``, there.
+    """The cubic spline of the valid run of ``(speeds, energies)`` that contains ``at``, there:
+    the spline of the ``SPLINE_HALF_WINDOW`` flown points either side of the flown speed
+    nearest ``at`` (a local interpolant, as in :func:`spline_optimum`: a far, steep end of the
+    curve cannot move it).
 
     NaN when ``at`` is not finite or not inside a run of at least ``SPLINE_MIN_SEGMENT`` valid
     (finite-energy) points: no value is ever read across a failed point or beyond the flown
@@ -541,7 +544,9 @@ def spline_value(speeds: ArrayLike, energies: ArrayLike, at: float) -> float:
         return float("nan")
     for a, b in _valid_runs(np.isfinite(e)):
         if b - a >= SPLINE_MIN_SEGMENT and v[a] - 1e-9 <= at <= v[b - 1] + 1e-9:
-            return float(interpolate.CubicSpline(v[a:b], e[a:b])(at))
+            i = a + int(np.argmin(np.abs(v[a:b] - at)))
+            lo, hi = max(a, i - SPLINE_HALF_WINDOW), min(b, i + SPLINE_HALF_WINDOW + 1)
+            return float(interpolate.CubicSpline(v[lo:hi], e[lo:hi])(at))
     return float("nan")
 
 

@@ -250,7 +250,9 @@ def _table3(
             c = g[g["scenario"] == s.name].sort_values("speed_ms")
             sp, en = c["speed_ms"].to_numpy(), c["energy_wh"].to_numpy()
             o = curve_optimum(sp, en)
-            e_at_base = spline_value(sp, en, ob["v_opt_ms"])
+            # the calm scenario against itself: its own minimum (a zero change by definition)
+            e_at_base = (ob["e_min_wh"] if s.name == base.name and ob["interior"]
+                         else spline_value(sp, en, ob["v_opt_ms"]))  # fmt: skip
             e_at_paper = spline_value(sp, en, v_paper)
             feas_base = _feasible_at(c, ob["v_opt_ms"])
             status = _penalty_status(ob, e_at_base, feas_base)
