@@ -23,6 +23,10 @@ paths:
   results: "results"
   logs: "logs"
 
+# Figure settings of every rule that draws one (data, Experiments 1-3, the external check).
+figures:
+  dpi: 200                         # PNG resolution (dots per inch); report.min_png_dpi is the floor
+
 data:
   # Flights plotted as example time series in results/data/: route R1, 0 g, 25 m at 4, 8, 12 m/s.
   example_flights: [8, 124, 171]
@@ -69,8 +73,6 @@ data:
     secondary_group_by: [route, speed_ms, payload_g]
     # Flights whose log misses part of the mission are left out of the floor (and counted).
     exclude_flags: [log_starts_airborne, log_ends_airborne, no_cruise, motors_never_on]
-  figures:
-    dpi: 200
 
 report:
   title: "Energy use of multirotor delivery drones: a reproducible re-analysis of Choi (2026) against real flight telemetry"
@@ -181,7 +183,6 @@ exp1:
     n_boot: 2000
     seed: 0
   # Choi (2026) Eqs. (3)-(9) for the M100: the paper: block of sim/vehicle/platforms/m100.yaml.
-  figures: {dpi: 200}
 
 # Experiment 2: energy-optimal cruise speed (Choi 2026 sec. 2.2 and 3.2, Table 4, Figure 2).
 # Closed-loop MuJoCo missions (model "sim") and the paper's Eqs. (3)-(9) (model "paper").
@@ -282,7 +283,6 @@ exp2:
   # to the platform's tilt/thrust limit (sim/experiments/exp23/extended.py). max_speed_ms only bounds
   # the search (a hit is reported as "search bound"); step_ms is the coarse search grid.
   extended: {max_speed_ms: 80.0, step_ms: 0.25}
-  figures: {dpi: 200}
 
 # Experiment 3: environmental penalties (Choi 2026 sec. 2.3 and 3.3, Table 3, Figure 3).
 exp3:
@@ -315,7 +315,6 @@ exp3:
     max_ms: 10.0
     step_ms: 5.0
     speeds: {min_ms: 3.0, max_ms: 16.0, step_ms: 1.0}
-  figures: {dpi: 200}
 # Evidence beyond the calibration envelope (issue 20 sec. 3; rule exp2_external,
 # sim/experiments/exp23/external.py): the Iris parameter sets against published power-vs-speed
 # data of a 3DR IRIS to 15 m/s and a current sweep to 16 m/s (workflow/resources/external/,
@@ -351,4 +350,3 @@ external:
   term_speeds_ms: [12.0, 13.5, 15.0]
   # the model's curves (results/exp2/external_curves.csv, the figure): 0 .. max_ms
   curves: {max_ms: 20.0, step_ms: 0.25}
-  figures: {dpi: 200}

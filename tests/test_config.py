@@ -85,3 +85,16 @@ def test_every_config_key_has_a_description() -> None:
     missing: list[str] = []
     _undescribed(schema, "", missing)
     assert not missing, f"schema keys without a description: {missing}"
+
+
+def test_exp2_payloads_are_the_platform_files_paper_payloads() -> None:
+    """Experiment 2 flies the paper's payloads: the config's ``exp2.cases`` (what the pipeline
+    reads) must agree with each platform file's ``paper.payloads_kg`` (what the planner's
+    agreement grid reads), so the two homes cannot drift apart (issue 24: one home is left for
+    when sim/planner/agreement.py can read the config's cases)."""
+    from sim.vehicle.spec import load_platform
+
+    for case in _load("config.yaml")["exp2"]["cases"]:
+        paper = load_platform(case["platform"]).paper
+        if paper is not None:
+            assert tuple(case["payloads_kg"]) == paper.payloads_kg, case["platform"]

@@ -44,7 +44,6 @@ def _cfg() -> dict:
                 "paper": {"drag_coefficient": 0.1},
             },
         },
-        "figures": {"dpi": 50},
     }
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from sim.data.download import PARAMETERS_FILE, DatasetConfig, resolve_mirror
 from sim.models import peers
 from sim.models.peers import (
     PEER_MODELS,
@@ -350,12 +352,23 @@ def test_fit_on_training_rows_predicts_held_out() -> None:
 
 
 # ----------------------------------------------------------------------------- sanity
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURE_PARAMETERS = ROOT / "tests" / "fixtures" / "rodrigues" / PARAMETERS_FILE
+
+
+def _parameters_csv() -> Path:
+    """The dataset's parameter table where the pipeline finds it (``UAV_ENERGY_MIRROR``, else
+    ``dataset.mirror`` of config/config.yaml relative to the repository), else the fixture's
+    excerpt (one route flight), so the test runs on any machine."""
+    cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text(encoding="utf-8"))
+    mirror = resolve_mirror(DatasetConfig.from_mapping(cfg["dataset"]), ROOT, os.environ)
+    full = mirror / PARAMETERS_FILE if mirror is not None else None
+    return full if full is not None and full.is_file() else FIXTURE_PARAMETERS
+
+
 def _frame_from_parameters_csv() -> pd.DataFrame:
     """Route flights of the real parameter table with synthetic, plausible phase timings."""
-    path = Path("/work/shared/data/rodrigues/parameters.csv")
-    if not path.exists():
-        pytest.skip("Rodrigues parameters.csv not available")
-    p = pd.read_csv(path)
+    p = pd.read_csv(_parameters_csv())
     p = p[p["route"].str.startswith("R")].copy()
     alt = pd.to_numeric(p["altitude"], errors="coerce").fillna(25.0)
     fr = pd.DataFrame(

@@ -37,7 +37,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
-from sim.physics.constants import STANDARD_GRAVITY_MS2
+from sim.physics.constants import ISA_SEA_LEVEL_DENSITY_KGM3, STANDARD_GRAVITY_MS2
 
 if TYPE_CHECKING:  # pandas, numpy and the numba physics load where they are used
     import numpy as np
@@ -318,7 +318,7 @@ def operating_arrays(
     payload_kg: Sequence[float] | np.ndarray,
     airspeed_ms: Sequence[float] | np.ndarray,
     wind_ms: Sequence[float] | np.ndarray | float = 0.0,
-    rho: Sequence[float] | np.ndarray | float = 1.225,
+    rho: Sequence[float] | np.ndarray | float = ISA_SEA_LEVEL_DENSITY_KGM3,
     package_drag_area_m2: float = 0.0,
 ) -> dict[str, np.ndarray]:
     """Envelope quantities of level flight of ``spec`` (arrays broadcast together), as
@@ -358,7 +358,7 @@ def operating_points(
     payload_kg: Sequence[float] | np.ndarray,
     airspeed_ms: Sequence[float] | np.ndarray,
     wind_ms: Sequence[float] | np.ndarray | float = 0.0,
-    rho: Sequence[float] | np.ndarray | float = 1.225,
+    rho: Sequence[float] | np.ndarray | float = ISA_SEA_LEVEL_DENSITY_KGM3,
     package_drag_area_m2: float = 0.0,
 ) -> pd.DataFrame:
     """:func:`operating_arrays` as a table, one row per condition."""
@@ -374,7 +374,7 @@ def operating_point(
     payload_kg: float,
     airspeed_ms: float,
     wind_ms: float = 0.0,
-    rho: float = 1.225,
+    rho: float = ISA_SEA_LEVEL_DENSITY_KGM3,
     package_drag_area_m2: float = 0.0,
 ) -> dict[str, float]:
     """:func:`operating_points` of one condition, as a dict."""

@@ -67,6 +67,8 @@ __all__ = [
 
 #: Default significance level of the tests (conventional 5 %).
 DEFAULT_ALPHA = 0.05
+#: Fewest flights (or clusters) a Table 2 group needs for an interval and the tests.
+DEFAULT_MIN_N = 3
 #: Suggested TOST equivalence margin, percent of the mean real energy (see module docstring).
 DEFAULT_MARGIN_PCT = 5.0
 
@@ -615,7 +617,7 @@ def table2(
     group_col: str = "payload_g",
     real_col: str = "energy_real_wh",
     sim_col: str = "energy_sim_wh",
-    min_n_tests: int = 3,
+    min_n_tests: int = DEFAULT_MIN_N,
     cluster_col: str | None = None,
     cluster_label: str = "",
 ) -> pd.DataFrame:

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from sim.analysis.stats import DEFAULT_ALPHA
 from sim.experiments.exp23.evidence import headline_speed
 from sim.experiments.exp23.quoted import PAPER_PLATFORMS
 from sim.quoting import QuoteSet
@@ -109,7 +110,7 @@ def _validation_rows(quoted: Mapping[str, float], quotes: Mapping[str, Any]) -> 
     n = _q(quoted, "exp1.tests.n")
     eqv = _q(quoted, "exp1.tests.tost_equivalent")
     rows.append(_row(
-        claim="statistics", order=2, kind="method", subject="paired t-test p > 0.05",
+        claim="statistics", order=2, kind="method", subject=f"paired t-test p > {DEFAULT_ALPHA:g}",
         n=int(n) if math.isfinite(n) else 0, n_consistent=int(eqv) if math.isfinite(eqv) else 0,
         verdict="not a valid inference",
         depends_on="", note="a test that fails to reject is no evidence of agreement; TOST",

@@ -58,7 +58,7 @@ from sim.logs.clean import CleaningParams, Note, airborne_ends, clean_log
 from sim.logs.read import read_log
 from sim.logs.schema import FlightLog, LogError
 from sim.physics.atmosphere import Environment
-from sim.physics.constants import J_PER_WH
+from sim.physics.constants import ISA_SEA_LEVEL_DENSITY_KGM3, J_PER_WH
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
@@ -180,7 +180,9 @@ def _hover_state(payload_kg: float, rho: float) -> pd.DataFrame:
     )
 
 
-def hover_power_w(spec: PlatformSpec, payload_kg: float = 0.0, rho: float = 1.225) -> float:
+def hover_power_w(
+    spec: PlatformSpec, payload_kg: float = 0.0, rho: float = ISA_SEA_LEVEL_DENSITY_KGM3
+) -> float:
     """The model's electrical hover power of ``spec`` (W), the same function as the states'."""
     p, _ = state_model(spec, _hover_state(payload_kg, rho))
     return float(p[0])

@@ -76,6 +76,7 @@ rule wind_convention:
         svg=f"{RESULTS}/data/wind_convention.svg",
     params:
         data=config["data"],
+        dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/data/wind_convention.log",
     benchmark:
@@ -117,6 +118,7 @@ rule data_figures:
         map_svg=f"{RESULTS}/data/figures/route_map.svg",
     params:
         data=config["data"],
+        dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/data/data_figures.log",
     benchmark:

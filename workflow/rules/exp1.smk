@@ -201,7 +201,7 @@ rule exp1_figures:
         shape_png=f"{EXP1}/figures/power_shape.png",
         shape_svg=f"{EXP1}/figures/power_shape.svg",
     params:
-        dpi=config["exp1"]["figures"]["dpi"],
+        dpi=config["figures"]["dpi"],
         tost_margin_pct=config["exp1"]["stats"]["tost_margin_pct"],
     log:
         f"{LOGS}/exp1/exp1_figures.log",

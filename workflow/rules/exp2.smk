@@ -165,7 +165,7 @@ rule exp2_figures:
         png=f"{EXP2}/figures/figure2.png",
         svg=f"{EXP2}/figures/figure2.svg",
     params:
-        dpi=config["exp2"]["figures"]["dpi"],
+        dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/exp2/exp2_figures.log",
     benchmark:

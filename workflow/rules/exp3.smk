@@ -128,7 +128,7 @@ rule exp3_figures:
         wind_png=f"{EXP3}/figures/wind_optimal_speed.png",
         wind_svg=f"{EXP3}/figures/wind_optimal_speed.svg",
     params:
-        dpi=config["exp3"]["figures"]["dpi"],
+        dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/exp3/exp3_figures.log",
     benchmark:

@@ -25,6 +25,7 @@ rule exp2_external:
         svg=f"{EXP2}/figures/external_check.svg",
     params:
         cfg=config["external"],
+        dpi=config["figures"]["dpi"],
         sets=EXP2_SETS,
         realistic=REALISTIC,
         variants=FORM_MEMBERS,

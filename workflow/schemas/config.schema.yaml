@@ -7,6 +7,7 @@ additionalProperties: true
 required:
 - dataset
 - paths
+- figures
 - data
 - report
 properties:
@@ -90,6 +91,18 @@ properties:
         type: string
         description: Rule logs and Snakemake benchmark files.
     description: Folders of the data flow raw -> processed -> resources -> results, and of the logs.
+  figures:
+    type: object
+    additionalProperties: false
+    required:
+    - dpi
+    properties:
+      dpi:
+        type: integer
+        minimum: 50
+        description: PNG resolution (dots per inch).
+    description: Figure settings of every rule that draws one (rules data_figures, wind_convention,
+      exp1_figures, exp2_figures, exp3_figures, exp2_external); the one home of the dpi.
   data:
     type: object
     additionalProperties: false
@@ -99,7 +112,6 @@ properties:
     - anemometer
     - qc
     - floor
-    - figures
     properties:
       example_flights:
         type: array
@@ -274,17 +286,6 @@ properties:
               - route
             description: Columns of the secondary (coarser) grouping.
         description: 'Empirical floor: leave-one-out MAPE of repeated missions (rule empirical_floor).'
-      figures:
-        type: object
-        additionalProperties: false
-        required:
-        - dpi
-        properties:
-          dpi:
-            type: integer
-            minimum: 50
-            description: PNG resolution (dots per inch).
-        description: Real-data figures.
     description: The real-data part (rules prepare_flights, wind_convention, empirical_floor, data_figures).
   exp1:
     type: object
@@ -301,7 +302,6 @@ properties:
     - fit
     - manufacturer
     - stats
-    - figures
     properties:
       envelope:
         type: object
@@ -586,17 +586,6 @@ properties:
             minimum: 0
             description: Bootstrap seed.
         description: Statistics of Table 2.
-      figures:
-        type: object
-        additionalProperties: false
-        required:
-        - dpi
-        properties:
-          dpi:
-            type: integer
-            minimum: 50
-            description: PNG resolution (dots per inch).
-        description: Experiment 1 figures.
     description: 'Experiment 1: held-out validation on the M100 route flights (sim/experiments/exp1/README.md).'
   exp2:
     type: object
@@ -615,7 +604,6 @@ properties:
     - parameter_mc
     - calibration_band
     - extended
-    - figures
     properties:
       parameter_sets:
         type: array
@@ -809,9 +797,6 @@ properties:
             exclusiveMinimum: 0
             description: Coarse search grid step (m/s).
         description: Optimum beyond the speed grid (rule exp2_extended).
-      figures:
-        $ref: '#/$defs/exp_figures'
-        description: Figure 2.
     description: 'Experiment 2: energy-optimal cruise speed (Table 4, Figure 2).'
   exp3:
     type: object
@@ -823,7 +808,6 @@ properties:
     - baseline
     - scenarios
     - wind_scan
-    - figures
     properties:
       batch_size:
         type: integer
@@ -903,9 +887,6 @@ properties:
             $ref: '#/$defs/exp_speeds'
             description: Speed grid of the scan curves.
         description: Along-track wind scan for the optimal speed vs wind.
-      figures:
-        $ref: '#/$defs/exp_figures'
-        description: Figure 3 and the wind-optimal-speed figure.
     description: 'Experiment 3: environmental penalties (Table 3, Figure 3); mission and pack scaling
       are exp2''s.'
   report:
@@ -994,7 +975,6 @@ properties:
     - per_metre
     - term_speeds_ms
     - curves
-    - figures
     properties:
       platform:
         type: string
@@ -1088,9 +1068,6 @@ properties:
             exclusiveMinimum: 0
             description: Speed step of the model curves (m/s).
         description: The model's curves from hover (external_curves.csv, the figure).
-      figures:
-        $ref: '#/$defs/exp_figures'
-        description: The external-check figure.
     description: 'Held-out check beyond the calibration envelope against published power-vs-speed data (rule exp2_external, issue 20 sec. 3): nothing is fitted to the data.'
 $defs:
   exp_mission:
@@ -1184,16 +1161,5 @@ $defs:
       minimum: 0
       maximum: 0.5
     description: Relative 1-sigma per parameter name.
-  exp_figures:
-    type: object
-    additionalProperties: false
-    required:
-    - dpi
-    properties:
-      dpi:
-        type: integer
-        minimum: 50
-        description: PNG resolution (dots per inch).
-    description: Figure settings.
 description: Pipeline configuration (config/config.yaml; overlays such as config/smoke.yaml are merged
   over it).

@@ -15,7 +15,7 @@ def main(smk) -> None:
     log_to_file(smk.log[0])
     log = logging.getLogger("data_figures")
     cfg = smk.params.data
-    dpi = int(cfg["figures"]["dpi"])
+    dpi = int(smk.params.dpi)
     summary = load_summary(smk.input.summary)
     samples = read_table(smk.input.samples, "flights")
     stem = lambda key: Path(getattr(smk.output, key)).with_suffix("")  # noqa: E731

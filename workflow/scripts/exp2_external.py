@@ -59,7 +59,7 @@ def main(smk) -> None:
     write_table(terms, smk.output.terms, "exp2_external_terms")
     write_table(curves, smk.output.curves, "exp2_external_curves")
     external_figure(check, curves, summary, above, smk.output.png[: -len(".png")],
-                    int(cfg["figures"]["dpi"]))  # fmt: skip
+                    int(smk.params.dpi))  # fmt: skip
     cols = ["source", "parameter_set", "variant", "mass_kg", "mass_basis", "rms_diff_above",
             "mean_diff_above", "ratio_model_top", "ratio_data_top", "advance_ratio_top",
             "v_opt_per_m_model_ms", "v_opt_per_m_data_ms"]  # fmt: skip

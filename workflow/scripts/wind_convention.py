@@ -98,7 +98,7 @@ def main(smk) -> None:
         scan,
         chosen.offset_deg,
         Path(smk.output.png).with_suffix(""),
-        int(smk.params.data["figures"]["dpi"]),
+        int(smk.params.dpi),
     )
     log.info("best discrete %s; best offset %.0f deg", table.index[0], best_offset)
     if problem:

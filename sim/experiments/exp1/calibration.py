@@ -44,7 +44,7 @@ from scipy.optimize import least_squares
 
 from sim.experiments.exp1.states import state_model
 from sim.physics.aero import ideal_hover_power
-from sim.physics.constants import J_PER_WH, STANDARD_GRAVITY_MS2
+from sim.physics.constants import J_PER_WH, REFERENCE_AIR_DENSITY_KGM3, STANDARD_GRAVITY_MS2
 from sim.physics.power_chain import rotor_shaft_power
 from sim.vehicle.spec import PlatformSpec
 
@@ -142,7 +142,9 @@ def apply_calibration(
     )
 
 
-def figure_of_merit(spec: PlatformSpec, payload_kg: float = 0.0, rho: float = 1.2) -> float:
+def figure_of_merit(
+    spec: PlatformSpec, payload_kg: float = 0.0, rho: float = REFERENCE_AIR_DENSITY_KGM3
+) -> float:
     """Hover figure of merit of the rotors: ideal power / shaft power (induced + profile)."""
     n = spec.n_rotors
     t = spec.total_mass(payload_kg) * STANDARD_GRAVITY_MS2 / n

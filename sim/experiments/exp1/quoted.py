@@ -239,8 +239,9 @@ def _add_tests(qs: QuoteSet, t2: pd.DataFrame, t2p: pd.DataFrame) -> None:
     )
     qs.add("exp1.tests.tost_equivalent", int((tested["tost_verdict"] == "equivalent").sum()), "",
            0, "cases the TOST shows equivalent within the margin", source=src)  # fmt: skip
-    qs.add("exp1.tests.t_rejects", int((tested["paired_p"].astype(float) < 0.05).sum()), "", 0,
-           "cases where the paired t-test rejects equality at 0.05", source=src)  # fmt: skip
+    qs.add("exp1.tests.t_rejects", int((tested["paired_p"].astype(float) < DEFAULT_ALPHA).sum()),
+           "", 0, f"cases where the paired t-test rejects equality at {DEFAULT_ALPHA:g}",
+           source=src)  # fmt: skip
     qs.add("exp1.tests.margin_pct", float(tested["tost_margin_pct"].iloc[0]) if len(tested)
            else math.nan, "%", 0, "TOST margin", source=src)  # fmt: skip
     for col, unit, dec in (("sd_diff_wh", "Wh", 2), ("detectable_bias_wh", "Wh", 2),

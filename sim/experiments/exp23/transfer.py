@@ -36,7 +36,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from sim.experiments.exp1.calibration import PHYSICS_VARIANTS, Calibration
-from sim.physics.constants import STANDARD_GRAVITY_MS2
+from sim.physics.constants import REFERENCE_AIR_DENSITY_KGM3, STANDARD_GRAVITY_MS2
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = [
@@ -54,7 +54,10 @@ __all__ = [
 ]
 
 _MU_AIR = 1.81e-5  # Pa s, dynamic viscosity of air at ~15-20 C
-_RHO = 1.2
+_RHO = REFERENCE_AIR_DENSITY_KGM3
+#: payload (kg) of the calibrated vehicle's hover Reynolds number: the mean of the Rodrigues
+#: payloads 0, 0.25 and 0.5 kg
+REFERENCE_PAYLOAD_KG = 0.25
 #: suffix of the model-form member flown with the other drag anchor
 ALT_DRAG = "_altdrag"
 
@@ -142,7 +145,7 @@ def realistic_values(
     cal: Calibration,
     reynolds_exponent: float,
     anchor: DragAnchor,
-    reference_payload_kg: float = 0.25,
+    reference_payload_kg: float = REFERENCE_PAYLOAD_KG,
     target_payload_kg: float = 0.0,
 ) -> dict[str, float]:
     """The transferred values (dotted platform-file keys -> value) for ``target``.
@@ -223,7 +226,10 @@ def realistic_document(
         target, reference, cal, reynolds_exponent, anchor, target_payload_kg=payload_kg
     )
     _, drag_why = drag_area_m2(target, reference, cal, anchor)
-    re_t, re_ref = hover_reynolds(target, payload_kg), hover_reynolds(reference, 0.25)
+    re_t, re_ref = (
+        hover_reynolds(target, payload_kg),
+        hover_reynolds(reference, REFERENCE_PAYLOAD_KG),
+    )
     own_airframe = same_airframe(target, reference)
     why = {
         "rotor.induced_power_factor": "the M100's effective kappa (1.15 x rotor factor)",
