@@ -15,16 +15,15 @@ import io
 import os
 import zipfile
 from collections.abc import Iterator
-from pathlib import Path
 from typing import IO
 
 import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-from sim.physics.constants import J_PER_WH
 from sim.data.download import MEMBER_PATTERN, flight_members
 from sim.data.errors import FlightFormatError
+from sim.physics.constants import J_PER_WH
 
 #: Columns of every flight CSV, in order (Rodrigues et al. 2021, README.txt of the dataset).
 RAW_COLUMNS: tuple[str, ...] = (
@@ -164,11 +163,6 @@ def flight_id_from_name(name: str) -> int:
     if m is None:
         raise FlightFormatError(f"{name!r} is not a flight file name '<digits>.csv'")
     return int(m.group(1))
-
-
-def read_flight_file(path: str | os.PathLike[str]) -> pd.DataFrame:
-    """Read a loose flight CSV whose name is ``<flight>.csv``."""
-    return read_flight_csv(path, flight_id_from_name(Path(path).name))
 
 
 def local_enu(

@@ -202,16 +202,6 @@ class TheveninBattery:
         return self._r1
 
     @property
-    def tau_s(self) -> float:
-        """RC-pair time constant R1 C1 (s)."""
-        return self._tau
-
-    @property
-    def capacity_as(self) -> float:
-        """Effective capacity at the battery temperature (A s)."""
-        return self._cap_as
-
-    @property
     def cutoff_v(self) -> float:
         """Pack cut-off voltage (V)."""
         return self._cutoff_v

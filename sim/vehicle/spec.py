@@ -131,11 +131,6 @@ class BatterySpec:
         return self.cells_series * _interp(0.5, self.ocv_soc, self.ocv_v_per_cell)
 
     @property
-    def full_voltage_v(self) -> float:
-        """Pack OCV at 100 % state of charge."""
-        return self.cells_series * self.ocv_v_per_cell[-1]
-
-    @property
     def energy_wh(self) -> float:
         """Nominal stored energy: capacity times the mean OCV over 0..100 % SoC (trapezoid)."""
         s, v = self.ocv_soc, self.ocv_v_per_cell
@@ -242,11 +237,6 @@ class PlatformSpec:
         if not math.isfinite(payload_kg) or payload_kg < 0.0:
             raise ValueError(f"payload_kg must be a finite non-negative number, got {payload_kg!r}")
         return self.mass_kg + payload_kg
-
-    def inertia_with_payload(self, payload_kg: float = 0.0) -> tuple[float, float, float]:
-        """Principal inertia with payload: unchanged, the payload is a point mass at the CoM."""
-        self.total_mass(payload_kg)
-        return self.inertia_kgm2
 
     @property
     def max_total_thrust_n(self) -> float:
