@@ -171,3 +171,57 @@ def test_motor_can_reach_max_thrust(name: str) -> None:
     v_cut = s.battery.cells_series * s.battery.cutoff_v_per_cell
     assert omega < s.motor.kv_si * v_cut
     assert omega_r / 340.0 < 0.6  # tip Mach number well subsonic
+
+
+#: Keys of a platform file that are not PlatformSpec fields: read where they are used (the
+#: disc-overlap check of the loader, the calibration envelope of the planner).
+FILE_ONLY_KEYS = {"disc_overlap_allowance", "envelope"}
+
+
+def test_schema_matches_the_dataclasses() -> None:
+    """platform.schema.json and the spec dataclasses name the same parameters (the loader is
+    built from the dataclass fields, the schema holds each one's bounds): every field but
+    ``sources`` is a schema property, every property a field (or a listed file-only key), and
+    every field without a default is required."""
+    import dataclasses
+    import json
+
+    from sim.vehicle.spec import SCHEMA_PATH, BatterySpec, MotorSpec, PaperParams, RotorAeroSpec
+
+    top = json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
+    objects = [
+        ("<top level>", PlatformSpec, top, FILE_ONLY_KEYS),
+        ("rotor", RotorAeroSpec, top["properties"]["rotor"], set()),
+        ("motor", MotorSpec, top["properties"]["motor"], set()),
+        ("battery", BatterySpec, top["properties"]["battery"], set()),
+        ("paper", PaperParams, top["properties"]["paper"], set()),
+    ]
+    for where, cls, obj, extra in objects:
+        fields = {f.name for f in dataclasses.fields(cls)} - {"sources"}
+        assert set(obj["properties"]) == fields | extra, where
+        assert obj["additionalProperties"] is False, where
+        needed = {
+            f.name
+            for f in dataclasses.fields(cls)
+            if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+        }
+        # may be left out: the text fields (empty) and ``paper`` (typed ``PaperParams | None``)
+        optional = {"description", "notes", "paper"} if cls is PlatformSpec else set()
+        assert needed - optional <= set(obj["required"]) <= fields, where
+
+
+def test_loader_reads_fields_by_type(tmp_path: pathlib.Path) -> None:
+    """The loader built from the dataclass fields: ints stay ints, lists become tuples, a left
+    out text field is empty and a left out ``paper`` block is None."""
+
+    def strip(r: dict) -> None:
+        r.pop("description", None)
+        r.pop("paper", None)
+
+    s = load_platform(_write_modified(tmp_path, "iris", strip))
+    ref = load_platform("iris")
+    assert s.description == "" and s.paper is None and ref.paper is not None
+    assert type(s.n_rotors) is int and type(s.battery.cells_series) is int
+    assert s.inertia_kgm2 == ref.inertia_kgm2 and isinstance(s.battery.ocv_soc, tuple)
+    assert s.rotor == ref.rotor and s.battery == ref.battery and s.motor == ref.motor
+    assert s.sources["rotor.blade_cd0"] == ref.sources["rotor.blade_cd0"]

@@ -20,12 +20,15 @@ Frames and conventions (SI units throughout):
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import json
 import math
 import pathlib
 import re
+import types
+import typing
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -544,6 +547,56 @@ def platform_mapping(name_or_path: str | pathlib.Path) -> dict[str, Any]:
     return _read_raw(_resolve(name_or_path))
 
 
+def _convert(hint: Any, value: Any) -> Any:
+    """One ``value`` of a file as the field's type: ``int``, ``float``, ``tuple[float, ...]`` or
+    a fixed-length ``tuple[float, float, float]``."""
+    if hint is int or hint is float:
+        return hint(value)
+    if typing.get_origin(hint) is tuple:
+        args = typing.get_args(hint)
+        item = args[0]
+        return tuple(item(x) for x in value)
+    raise TypeError(f"platform field type {hint!r} has no reader")  # a new kind of field
+
+
+def _build(cls: type[Any], raw: dict[str, Any], sources: dict[str, str] | None = None) -> Any:
+    """The dataclass ``cls`` from its mapping in a (validated) platform file, field by field.
+
+    Numbers are read from ``{value, source}`` entries, text fields (``name``, ``description``,
+    ``notes``) as they are; a field typed as a spec dataclass is its own mapping (``rotor:``,
+    ``motor:``, ...), ``None`` where the type allows it and the file has none (``paper``); an
+    absent key takes the field's default (an absent text field is empty). ``sources`` fills the
+    field of that name. So a new parameter is its dataclass field plus its entry in the files
+    and the schema (its bounds; ``tests/test_spec.py`` checks the two name the same fields).
+    """
+    hints = typing.get_type_hints(cls)
+    kw: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if f.name == "sources":
+            kw[f.name] = sources if sources is not None else {}
+            continue
+        hint = hints[f.name]
+        args = [a for a in typing.get_args(hint) if a is not type(None)]
+        optional = isinstance(hint, types.UnionType) and len(args) == 1
+        kind = args[0] if optional else hint
+        if f.name not in raw:
+            if optional:
+                kw[f.name] = None
+            elif f.default is not dataclasses.MISSING:
+                kw[f.name] = f.default
+            elif kind is str:
+                kw[f.name] = ""  # a text field may be left out (``description``)
+            else:
+                raise PlatformError(f"platform field {f.name!r} missing")  # the schema requires it
+        elif dataclasses.is_dataclass(kind):
+            kw[f.name] = _build(kind, raw[f.name])
+        elif kind is str:
+            kw[f.name] = str(raw[f.name])
+        else:
+            kw[f.name] = _convert(kind, _v(raw, f.name))
+    return cls(**kw)
+
+
 def _load_uncached(path: pathlib.Path, chain: list[pathlib.Path] | None = None) -> PlatformSpec:
     raw = _read_raw(path, chain=chain)
     _check_finite(path, raw)
@@ -559,74 +612,4 @@ def _load_uncached(path: pathlib.Path, chain: list[pathlib.Path] | None = None) 
     sources: dict[str, str] = {}
     _src("", {k: v for k, v in raw.items() if k not in ("name", "description", "notes")}, sources)
 
-    r, m, b = raw["rotor"], raw["motor"], raw["battery"]
-    paper = None
-    if "paper" in raw:
-        p = raw["paper"]
-        paper = PaperParams(
-            mass_kg=float(_v(p, "mass_kg")),
-            drag_coefficient=float(_v(p, "drag_coefficient")),
-            frontal_area_m2=float(_v(p, "frontal_area_m2")),
-            disc_area_m2=float(_v(p, "disc_area_m2")),
-            eta_motor=float(_v(p, "eta_motor")),
-            eta_esc=float(_v(p, "eta_esc")),
-            eta_prop_8ms=float(_v(p, "eta_prop_8ms")),
-            eta_prop_16ms=float(_v(p, "eta_prop_16ms")),
-            battery_loss_factor=float(_v(p, "battery_loss_factor")),
-            payloads_kg=tuple(float(x) for x in _v(p, "payloads_kg")),
-        )
-    inertia = tuple(float(x) for x in _v(raw, "inertia_kgm2"))
-    return PlatformSpec(
-        name=raw["name"],
-        description=raw.get("description", ""),
-        mass_kg=float(_v(raw, "mass_kg")),
-        n_rotors=int(_v(raw, "n_rotors")),
-        arm_length_m=float(_v(raw, "arm_length_m")),
-        rotor_radius_m=float(_v(raw, "rotor_radius_m")),
-        rotor_height_m=float(_v(raw, "rotor_height_m")),
-        rotor_azimuth_offset_deg=float(_v(raw, "rotor_azimuth_offset_deg")),
-        inertia_kgm2=(inertia[0], inertia[1], inertia[2]),
-        max_thrust_per_rotor_n=float(_v(raw, "max_thrust_per_rotor_n")),
-        motor_time_constant_s=float(_v(raw, "motor_time_constant_s")),
-        drag_coefficient=float(_v(raw, "drag_coefficient")),
-        frontal_area_m2=float(_v(raw, "frontal_area_m2")),
-        max_tilt_deg=float(_v(raw, "max_tilt_deg")),
-        max_hover_thrust_share=float(_v(raw, "max_hover_thrust_share")),
-        avionics_power_w=float(_v(raw, "avionics_power_w")),
-        rotor=RotorAeroSpec(
-            thrust_coefficient=float(_v(r, "thrust_coefficient")),
-            solidity=float(_v(r, "solidity")),
-            blade_cd0=float(_v(r, "blade_cd0")),
-            induced_power_factor=float(_v(r, "induced_power_factor")),
-            profile_k=float(_v(r, "profile_k")),
-            rotor_drag_coefficient=float(_v(r, "rotor_drag_coefficient")),
-            wake_interference=float(_v(r, "wake_interference")),
-            induced_mu_slope=float(_v(r, "induced_mu_slope")),
-        ),
-        motor=MotorSpec(
-            kv_rpm_per_v=float(_v(m, "kv_rpm_per_v")),
-            resistance_ohm=float(_v(m, "resistance_ohm")),
-            no_load_current_a=float(_v(m, "no_load_current_a")),
-            esc_efficiency=float(_v(m, "esc_efficiency")),
-        ),
-        battery=BatterySpec(
-            cells_series=int(_v(b, "cells_series")),
-            capacity_ah=float(_v(b, "capacity_ah")),
-            r0_ohm=float(_v(b, "r0_ohm")),
-            r1_ohm=float(_v(b, "r1_ohm")),
-            c1_farad=float(_v(b, "c1_farad")),
-            cutoff_v_per_cell=float(_v(b, "cutoff_v_per_cell")),
-            ocv_soc=tuple(float(x) for x in _v(b, "ocv_soc")),
-            ocv_v_per_cell=tuple(float(x) for x in _v(b, "ocv_v_per_cell")),
-            reference_temperature_c=float(_v(b, "reference_temperature_c")),
-            capacity_temp_coeff_per_k=float(_v(b, "capacity_temp_coeff_per_k")),
-            capacity_factor_min=float(_v(b, "capacity_factor_min")),
-            capacity_factor_max=float(_v(b, "capacity_factor_max")),
-            resistance_activation_k=float(_v(b, "resistance_activation_k")),
-            mass_kg=float(_v(b, "mass_kg")),
-            rated_energy_wh=float(_v(b, "rated_energy_wh")),
-        ),
-        paper=paper,
-        sources=sources,
-        notes=raw.get("notes", ""),
-    )
+    return _build(PlatformSpec, raw, sources)
