@@ -252,7 +252,7 @@ def test_data_figures_rule_stops_with_the_table_error(prepared, tmp_path):
     smk = _ns(
         input=_ns(summary=str(_bad_summary(prepared, tmp_path)), samples=str(parquet)),
         output=_ns(**outputs),
-        params=_ns(data=CONFIG["data"]),
+        params=_ns(data=CONFIG["data"], dpi=CONFIG["figures"]["dpi"]),
         log=[str(tmp_path / "fig.log")],
     )
     with pytest.raises(TableError, match=r"column 'energy_wh'"):
