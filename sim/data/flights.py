@@ -15,7 +15,6 @@ import io
 import os
 import zipfile
 from collections.abc import Iterator
-from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
@@ -163,11 +162,6 @@ def flight_id_from_name(name: str) -> int:
     if m is None:
         raise FlightFormatError(f"{name!r} is not a flight file name '<digits>.csv'")
     return int(m.group(1))
-
-
-def read_flight_file(path: str | os.PathLike[str]) -> pd.DataFrame:
-    """Read a loose flight CSV whose name is ``<flight>.csv``."""
-    return read_flight_csv(path, flight_id_from_name(Path(path).name))
 
 
 def local_enu(

@@ -75,7 +75,8 @@ rule wind_convention:
         png=f"{RESULTS}/data/wind_convention.png",
         svg=f"{RESULTS}/data/wind_convention.svg",
     params:
-        data={k: config["data"][k] for k in ("anemometer", "figures")},
+        data={k: config["data"][k] for k in ("anemometer",)},
+        dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/data/wind_convention.log",
     benchmark:
@@ -116,7 +117,8 @@ rule data_figures:
         map_png=f"{RESULTS}/data/figures/route_map.png",
         map_svg=f"{RESULTS}/data/figures/route_map.svg",
     params:
-        data={k: config["data"][k] for k in ("example_flights", "figures")},
+        data={k: config["data"][k] for k in ("example_flights",)},
+        dpi=config["figures"]["dpi"],
     log:
         f"{LOGS}/data/data_figures.log",
     benchmark:
