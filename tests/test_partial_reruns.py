@@ -32,13 +32,15 @@ with SnakemakeApi(OutputSettings(quiet={"all"})) as api:
                     for r in wf._workflow.rules})
 print("PARAMS" + json.dumps(out))
 """
-SECTIONS = ("data", "exp1", "exp2", "exp3")
-FIGURE_RULES = {"data_figures", "wind_convention", "exp1_figures", "exp2_figures", "exp3_figures"}
+FIGURE_RULES = {
+    "data_figures", "wind_convention", "exp1_figures", "exp2_figures", "exp3_figures",
+    "exp2_external",
+}  # fmt: skip
 
 
 def test_a_figure_setting_reruns_only_figures_and_the_report(tmp_path) -> None:
     overlay = tmp_path / "overlay.yaml"
-    overlay.write_text("".join(f"{s}:\n  figures:\n    dpi: 150\n" for s in SECTIONS))
+    overlay.write_text("figures:\n  dpi: 150\n")  # the one figure setting (config.yaml)
     config = str(ROOT / "config" / "config.yaml")
     res = subprocess.run(
         [sys.executable, "-c", _DUMP, json.dumps([[config], [config, str(overlay)]])],
