@@ -107,3 +107,26 @@ def test_quasi_steady_batch_matches_single_states() -> None:
     for k in (0, 5):
         one = quasi_steady(spec, f[k], v[k], RHO, nose[k])
         assert float(one.electrical_power_w) == pytest.approx(q.electrical_power_w[k], rel=1e-14)
+
+
+def test_required_rotor_force_is_weight_plus_inertia_minus_body_drag() -> None:
+    """m (a + g e_z) - D with the drag force D = -1/2 rho C_D A |v| v, elementwise, one mass
+    per condition or one for all (the one glue the quasi-steady trim, the calibration states
+    and the envelope share)."""
+    from sim.physics.constants import STANDARD_GRAVITY_MS2
+    from sim.physics.quasi_steady import required_rotor_force
+    from sim.vehicle.spec import load_platform
+
+    spec = load_platform("iris")
+    cda = spec.drag_coefficient * spec.frontal_area_m2
+    hover = required_rotor_force(spec, 0.5, 0.0, np.zeros(3), 1.2)
+    assert hover == pytest.approx([0.0, 0.0, (spec.mass_kg + 0.5) * STANDARD_GRAVITY_MS2])
+    v = np.array([[10.0, 0.0, 0.0], [0.0, -4.0, 3.0]])
+    acc = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, -2.0]])
+    pay = np.array([0.0, 0.3])
+    f = required_rotor_force(spec, pay, acc, v, 1.2, np.array([0.0, 0.01]))
+    m = spec.mass_kg + pay
+    speed = np.linalg.norm(v, axis=1)
+    drag = -0.5 * 1.2 * np.array([cda, cda + 0.01])[:, None] * speed[:, None] * v
+    expect = m[:, None] * (acc + np.array([0.0, 0.0, STANDARD_GRAVITY_MS2])) - drag
+    assert f == pytest.approx(expect, rel=1e-12)

@@ -329,7 +329,7 @@ def operating_arrays(
     """
     import numpy as np
 
-    from sim.physics.aero import parasite_drag
+    from sim.physics.quasi_steady import required_rotor_force
 
     pay, v, w, r = np.broadcast_arrays(
         np.asarray(payload_kg, float), np.asarray(airspeed_ms, float),
@@ -338,10 +338,9 @@ def operating_arrays(
     pay, v, w, r = (np.atleast_1d(a).astype(float) for a in (pay, v, w, r))
     mass = spec.mass_kg + pay
     weight = mass * STANDARD_GRAVITY_MS2
-    cda = spec.drag_coefficient * spec.frontal_area_m2 + np.where(pay > 0, package_drag_area_m2, 0)
-    drag = -parasite_drag(v, 0.0 * v, 0.0 * v, r, cda)[0]
-    force = np.stack([drag, 0.0 * v, weight], axis=-1)
     vair = np.stack([v, 0.0 * v, 0.0 * v], axis=-1)
+    parcel = np.where(pay > 0, package_drag_area_m2, 0.0)
+    force = required_rotor_force(spec, pay, 0.0, vair, r, parcel)
     _, mu = _rotor_state(spec, force, vair, r)
     return {
         "airspeed_ms": v,
@@ -407,7 +406,7 @@ def envelope_from_states(
     import numpy as np
     import pandas as pd
 
-    from sim.physics.aero import parasite_drag
+    from sim.physics.quasi_steady import required_rotor_force
 
     need = {"flight", "payload_kg", "rho", "vax", "vay", "vaz", "ax", "ay", "az"}
     missing = sorted(need - set(states.columns))
@@ -420,10 +419,8 @@ def envelope_from_states(
     rho = st["rho"].to_numpy(float)
     v = st[["vax", "vay", "vaz"]].to_numpy(float)
     acc = st[["ax", "ay", "az"]].to_numpy(float)
-    cda = spec.drag_coefficient * spec.frontal_area_m2 + np.where(pay > 0, package_drag_area_m2, 0)
-    drag = np.stack(parasite_drag(v[:, 0], v[:, 1], v[:, 2], rho, cda), axis=-1)
-    mass = (spec.mass_kg + pay)[:, None]
-    force = mass * (acc + np.array([0.0, 0.0, STANDARD_GRAVITY_MS2])) - drag
+    parcel = np.where(pay > 0, package_drag_area_m2, 0.0)
+    force = required_rotor_force(spec, pay, acc, v, rho, parcel)
     _, mu = _rotor_state(spec, force, v, rho)
     st = st.assign(_vh=np.hypot(v[:, 0], v[:, 1]), _mu=mu)
     steady = st["steady"].astype(bool) if "steady" in st else pd.Series(False, index=st.index)

@@ -44,6 +44,7 @@ __all__ = [
     "limit_violated",
     "max_level_airspeed",
     "quasi_steady",
+    "required_rotor_force",
     "solve_thrust_attitude",
     "tilt_rad",
     "trim_power",
@@ -153,13 +154,26 @@ def quasi_steady(spec: PlatformSpec, force_n, v_air_world, rho, nose_xy=None) ->
     )
 
 
+def required_rotor_force(
+    spec: PlatformSpec, payload_kg, accel, v_air, rho, extra_drag_area_m2=0.0
+) -> np.ndarray:
+    """The force the rotors must produce (..., 3, in N): m (a + g e_z) - D, with D the body's
+    drag force -1/2 rho C_D A |v| v at the air velocity ``v_air`` (..., 3). ``payload_kg`` and
+    ``extra_drag_area_m2`` (C_D A added to the body's, e.g. a parcel's) are one value or one
+    per condition; ``accel`` (..., 3) or 0."""
+    v = np.asarray(v_air, dtype=float)
+    pay = np.asarray(payload_kg, dtype=float)
+    mass = spec.total_mass(float(pay)) if pay.ndim == 0 else spec.mass_kg + pay
+    cda = spec.drag_coefficient * spec.frontal_area_m2 + np.asarray(extra_drag_area_m2, float)
+    drag = np.stack(parasite_drag(v[..., 0], v[..., 1], v[..., 2], rho, cda), axis=-1)
+    up = np.asarray(accel, dtype=float) + np.array([0.0, 0.0, STANDARD_GRAVITY_MS2])
+    return np.asarray(mass)[..., None] * up - drag
+
+
 def _level(spec: PlatformSpec, payload_kg: float, v_air, rho, nose_xy):
     """(rotor force, :class:`QuasiSteady`) of steady level flight at air velocity ``v_air``."""
     v = np.asarray(v_air, dtype=float)
-    w = spec.total_mass(payload_kg) * STANDARD_GRAVITY_MS2
-    cda = spec.drag_coefficient * spec.frontal_area_m2
-    drag = np.stack(parasite_drag(v[..., 0], v[..., 1], v[..., 2], rho, cda), axis=-1)
-    force = np.array([0.0, 0.0, w]) - drag
+    force = required_rotor_force(spec, payload_kg, 0.0, v, rho)
     return force, quasi_steady(spec, force, v, rho, nose_xy)
 
 

@@ -27,10 +27,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from sim.physics.aero import parasite_drag
 from sim.physics.atmosphere import Environment
-from sim.physics.constants import STANDARD_GRAVITY_MS2
-from sim.physics.quasi_steady import quasi_steady
+from sim.physics.quasi_steady import quasi_steady, required_rotor_force
 from sim.vehicle.spec import PlatformSpec
 
 __all__ = ["AIRBORNE", "measured_states", "state_model"]
@@ -146,12 +144,8 @@ def state_model(
     rho = states["rho"].to_numpy(float)
     v = states[["vax", "vay", "vaz"]].to_numpy(float)
     acc = states[["ax", "ay", "az"]].to_numpy(float)
-    cda = spec.drag_coefficient * spec.frontal_area_m2 + np.where(
-        pay > 0.0, package_drag_area_m2, 0.0
-    )
-    drag = np.stack(parasite_drag(v[:, 0], v[:, 1], v[:, 2], rho, cda), axis=-1)
-    m = (spec.mass_kg + pay)[:, None]
-    force = m * (acc + np.array([0.0, 0.0, STANDARD_GRAVITY_MS2])) - drag
+    parcel = np.where(pay > 0.0, package_drag_area_m2, 0.0)
+    force = required_rotor_force(spec, pay, acc, v, rho, parcel)
     nose = states[["nose_x", "nose_y"]].to_numpy(float)
     q = quasi_steady(spec, force, v, rho, nose)
     z = q.thrust_axis
