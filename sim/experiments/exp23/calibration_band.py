@@ -338,13 +338,8 @@ def energy_ratio(
     height_m: float,
 ) -> np.ndarray:
     """``E_qs(spec) / E_qs(nominal)`` at each flown row (its own cruise time and non-cruise
-    energy; NaN where the row has no energy or ``spec`` cannot fly its speed). The nominal
-    against itself is 1 wherever the closed loop flew, so that draw 0 reproduces the tables
-    even where the quasi-steady trim of the nominal finds no solution."""
+    energy; NaN where the row has no energy or ``spec`` cannot fly its speed)."""
     v = np.array([r["speed_ms"] for r in rows], float)
-    if spec is nominal:
-        flown = np.array([r["energy_wh"] for r in rows], float)
-        return np.where(np.isfinite(flown), 1.0, _NAN)
     t_c = np.array([r["cruise_duration_s"] for r in rows], float)
     e_nc = np.array([r["energy_wh"] - r["cruise_energy_wh"] for r in rows], float)
     c_d = cruise(spec, payload, v, scenario, heading_deg, env, height_m)
@@ -417,31 +412,26 @@ def penalty_draw(
     base_energy: np.ndarray,
     speeds: np.ndarray,
     energy: np.ndarray,
+    *,
+    is_base: bool = False,
 ) -> dict[str, float]:
-    """Table 3's penalties of one (scaled) scenario curve against its (scaled) calm curve:
-    ``change_pct`` (at the calm optimum's ground speed), ``change_own_opt_pct`` (at the
-    scenario's own optimum) and that optimum ``v_opt_ms`` (the estimator of
-    :func:`sim.experiments.exp23.exp3.exp3_tables`). ``change_pct`` is NaN when the calm
-    optimum is not bracketed or the curve has no valid run around its speed (the draw's vehicle
-    cannot fly it there): :func:`sim.analysis.stats.spline_value` never reads across a failed
-    point."""
-    from sim.analysis.stats import penalty_pct, spline_value
+    """Table 3's penalties of one (scaled) scenario curve against its (scaled) calm curve
+    (``is_base``: the calm curve itself): ``change_pct`` (at the calm optimum's ground speed),
+    ``change_own_opt_pct`` (at the scenario's own optimum) and that optimum ``v_opt_ms``, read
+    as :func:`sim.experiments.exp23.exp3.exp3_tables` reads them. ``change_pct`` is NaN when
+    the calm optimum is not bracketed or the curve has no valid run around its speed (the
+    draw's vehicle cannot fly it there): :func:`sim.analysis.stats.spline_value` never reads
+    across a failed point."""
     from sim.experiments.exp23.aggregate import curve_optimum
+    from sim.experiments.exp23.exp3 import energy_at_calm_optimum, pct
 
     ob = curve_optimum(base_speeds, base_energy)
     o = curve_optimum(speeds, energy)
-    sp, en = np.asarray(speeds, float), np.asarray(energy, float)
-    if np.array_equal(sp, np.asarray(base_speeds, float)) and np.array_equal(
-        en, np.asarray(base_energy, float), equal_nan=True
-    ):  # the calm scenario against itself: zero by definition, as in Table 3
-        return {"change_pct": 0.0, "change_own_opt_pct": 0.0, "v_opt_ms": float(o["v_opt_ms"])}
-    e_at_base = spline_value(sp, en, ob["v_opt_ms"]) if ob["interior"] else _NAN
-
-    def pct(e: float, e0: float) -> float:
-        if not (np.isfinite(e) and np.isfinite(e0) and e0 > 0):
-            return _NAN
-        return float(penalty_pct(e, e0))
-
+    e_at_base = (
+        energy_at_calm_optimum(ob, speeds, energy, is_base=is_base)
+        if ob["interior"] or is_base
+        else _NAN
+    )
     return {
         "change_pct": pct(e_at_base, ob["e_min_wh"]),
         "change_own_opt_pct": pct(o["e_min_wh"], ob["e_min_wh"]),
@@ -700,13 +690,16 @@ def exp3_band(
             recs = [by_key.loc[Point(platform, m, v, unnamed(s), 0, "realistic").key].to_dict()
                     | {"speed_ms": v} for v in speeds]  # fmt: skip
             e = np.array([r["energy_wh"] for r in recs], float)
-            curves[s.name] = (np.asarray(speeds, float), np.array(
-                [e * energy_ratio(sp, specs[0], m, recs, s, heading, env, height) for sp in specs]
-            ))  # fmt: skip
+            # draw 0 is the flown curve itself (Table 3's), also where the nominal's
+            # quasi-steady trim finds no solution; the draws scale it by E_qs ratios
+            curves[s.name] = (np.asarray(speeds, float), np.array([e] + [
+                e * energy_ratio(sp, specs[0], m, recs, s, heading, env, height)
+                for sp in specs[1:]
+            ]))  # fmt: skip
         sp0, base_curves = curves[base.name]
         for s in named_scenarios(cfg):
             sp, sc = curves[s.name]
-            draws = [penalty_draw(sp0, base_curves[i], sp, sc[i])
+            draws = [penalty_draw(sp0, base_curves[i], sp, sc[i], is_base=s.name == base.name)
                      for i in range(len(specs))]  # fmt: skip
             row: dict[str, Any] = {"platform": platform, "payload_kg": m, "scenario": s.name}
             for k in PENALTY_BANDS:

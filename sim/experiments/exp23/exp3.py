@@ -250,9 +250,7 @@ def _table3(
             c = g[g["scenario"] == s.name].sort_values("speed_ms")
             sp, en = c["speed_ms"].to_numpy(), c["energy_wh"].to_numpy()
             o = curve_optimum(sp, en)
-            # the calm scenario against itself: its own minimum (a zero change by definition)
-            e_at_base = (ob["e_min_wh"] if s.name == base.name and ob["interior"]
-                         else spline_value(sp, en, ob["v_opt_ms"]))  # fmt: skip
+            e_at_base = energy_at_calm_optimum(ob, sp, en, is_base=s.name == base.name)
             e_at_paper = spline_value(sp, en, v_paper)
             feas_base = _feasible_at(c, ob["v_opt_ms"])
             status = _penalty_status(ob, e_at_base, feas_base)
@@ -276,16 +274,16 @@ def _table3(
                     "v_base_opt_ms": ob["v_opt_ms"],
                     "base_interior": bool(ob["interior"]),
                     "energy_wh": e_at_base,
-                    "change_pct": _pct(e_at_base, ob["e_min_wh"]),
+                    "change_pct": pct(e_at_base, ob["e_min_wh"]),
                     "change_status": status,
                     "feasible_at_base_speed": feas_base,
                     "v_opt_ms": o["v_opt_ms"],
                     "e_min_wh": o["e_min_wh"],
-                    "change_own_opt_pct": _pct(o["e_min_wh"], ob["e_min_wh"]),
+                    "change_own_opt_pct": pct(o["e_min_wh"], ob["e_min_wh"]),
                     "adapt_saving_pct": saving,
                     "v_paper_ms": v_paper,
                     "energy_at_paper_speed_wh": e_at_paper,
-                    "change_at_paper_speed_pct": _pct(e_at_paper, e_base_at_paper),
+                    "change_at_paper_speed_pct": pct(e_at_paper, e_base_at_paper),
                     "interior": o["interior"],
                     "limit": o["limit"],
                     "feasible_at_opt": _feasible_at(c, o["v_opt_ms"]),
@@ -300,7 +298,19 @@ def _table3(
     return pd.DataFrame(rows)
 
 
-def _pct(e: float, e_base: float) -> float:
+def energy_at_calm_optimum(
+    base_opt: Mapping[str, Any], speeds: Sequence[float], energy: Sequence[float], *, is_base: bool
+) -> float:
+    """A scenario curve's energy at the calm-air optimum's ground speed: the calm curve's own
+    minimum for the calm curve (a zero change by definition: its spline value there differs
+    from the minimum by rounding), else the curve's spline value at that speed (NaN where no
+    valid run holds it)."""
+    if is_base:
+        return float(base_opt["e_min_wh"])
+    return spline_value(speeds, energy, base_opt["v_opt_ms"])
+
+
+def pct(e: float, e_base: float) -> float:
     """:func:`sim.analysis.stats.penalty_pct`, NaN when either energy is missing."""
     if not (np.isfinite(e) and np.isfinite(e_base) and e_base > 0):
         return _NAN
